@@ -1,0 +1,1 @@
+//! SmaFinger.fmu: the exported FMI 2.0 functions of `sma_models::finger`.

@@ -1,0 +1,1 @@
+//! SmaPid.fmu: the exported FMI 2.0 functions of `sma_models::pid`.

@@ -1,0 +1,1 @@
+//! SmaWireThermal.fmu: the exported FMI 2.0 functions of `sma_models::thermal`.

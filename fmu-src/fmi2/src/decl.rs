@@ -1,0 +1,322 @@
+//! The one declaration of a model's interface.
+//!
+//! Every FMU writes exactly one `static DECL: ModelDecl`. The export layer reads it to
+//! check value references, causality and settability at run time; the `modelDescription`
+//! crate reads the same value to write modelDescription.xml; [`guid`] hashes it at compile
+//! time, so the GUID compiled into the binary and the one written into the XML cannot differ.
+
+/// FMI 2.0 causality of a variable (spec 2.2.7).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Causality {
+    Parameter,
+    CalculatedParameter,
+    Input,
+    Output,
+    Local,
+    Independent,
+}
+
+/// FMI 2.0 variability of a variable (spec 2.2.7).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Variability {
+    Constant,
+    Fixed,
+    Tunable,
+    Discrete,
+    Continuous,
+}
+
+/// FMI 2.0 `initial` attribute; `None` on a [`Variable`] means the attribute is omitted.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Initial {
+    Exact,
+    Approx,
+    Calculated,
+}
+
+/// Type, start value and range of a scalar variable.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum VarType {
+    Real {
+        start: Option<f64>,
+        /// name of a [`Unit`] in [`ModelDecl::units`]
+        unit: Option<&'static str>,
+        min: Option<f64>,
+        max: Option<f64>,
+    },
+    Integer {
+        start: Option<i32>,
+        min: Option<i32>,
+        max: Option<i32>,
+    },
+    Boolean {
+        start: Option<bool>,
+    },
+}
+
+/// What an output (or initial unknown) depends on, for `<ModelStructure>`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Dependencies {
+    /// attribute omitted: depends on all knowns (always legal, conservative)
+    All,
+    /// `dependencies=""`: no direct dependence on inputs at a communication point
+    None,
+    /// depends on these variables, given by value reference (same base type as declared)
+    On(&'static [u32]),
+}
+
+/// One scalar variable, as written to `<ScalarVariable>`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Variable {
+    pub name: &'static str,
+    /// unique per base type within the model; the layer also keeps them unique overall
+    pub vr: u32,
+    pub description: &'static str,
+    pub causality: Causality,
+    pub variability: Variability,
+    pub initial: Option<Initial>,
+    pub ty: VarType,
+    /// only meaningful for outputs; ignored otherwise
+    pub dependencies: Dependencies,
+}
+
+/// SI base-unit exponents and affine conversion of a `<Unit>` (spec 2.2.2).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Unit {
+    pub name: &'static str,
+    pub kg: i8,
+    pub m: i8,
+    pub s: i8,
+    pub a: i8,
+    pub k: i8,
+    pub mol: i8,
+    pub cd: i8,
+    pub rad: i8,
+    pub factor: f64,
+    pub offset: f64,
+}
+
+impl Unit {
+    /// A unit with all exponents zero, factor 1 and offset 0; set the fields you need.
+    pub const fn dimensionless(name: &'static str) -> Unit {
+        Unit {
+            name,
+            kg: 0,
+            m: 0,
+            s: 0,
+            a: 0,
+            k: 0,
+            mol: 0,
+            cd: 0,
+            rad: 0,
+            factor: 1.0,
+            offset: 0.0,
+        }
+    }
+}
+
+/// `<DefaultExperiment>`, times in s.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DefaultExperiment {
+    pub start_time: f64,
+    pub stop_time: f64,
+    pub step_size: f64,
+}
+
+/// Everything modelDescription.xml says about one FMU.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ModelDecl {
+    /// C identifier; also the stem of `binaries/linux64/<id>.so`
+    pub model_identifier: &'static str,
+    pub model_name: &'static str,
+    pub description: &'static str,
+    /// version of the model (the crate version)
+    pub version: &'static str,
+    pub units: &'static [Unit],
+    /// `(name, description)` of each `<Category>`
+    pub log_categories: &'static [(&'static str, &'static str)],
+    pub default_experiment: DefaultExperiment,
+    pub variables: &'static [Variable],
+}
+
+/// FNV-1a, 64 bit, usable in const context.
+const fn fnv(mut h: u64, bytes: &[u8]) -> u64 {
+    let mut i = 0;
+    while i < bytes.len() {
+        h ^= bytes[i] as u64;
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+        i += 1;
+    }
+    // a separator, so that ("ab","c") and ("a","bc") hash differently
+    h ^= 0xff;
+    h.wrapping_mul(0x0000_0100_0000_01b3)
+}
+
+const fn fnv_u64(h: u64, v: u64) -> u64 {
+    fnv(h, &v.to_le_bytes())
+}
+
+const fn fnv_opt_f64(h: u64, v: Option<f64>) -> u64 {
+    match v {
+        Some(x) => fnv_u64(fnv_u64(h, 1), x.to_bits()),
+        None => fnv_u64(h, 0),
+    }
+}
+
+const fn fnv_opt_i32(h: u64, v: Option<i32>) -> u64 {
+    match v {
+        Some(x) => fnv_u64(fnv_u64(h, 1), x as u32 as u64),
+        None => fnv_u64(h, 0),
+    }
+}
+
+const fn fnv_opt_str(h: u64, v: Option<&str>) -> u64 {
+    match v {
+        Some(s) => fnv(fnv_u64(h, 1), s.as_bytes()),
+        None => fnv_u64(h, 0),
+    }
+}
+
+/// Hash of everything in the declaration that a master could rely on, seeded differently
+/// for the two halves of the GUID.
+const fn hash_decl(decl: &ModelDecl, seed: u64) -> u64 {
+    let mut h = fnv_u64(0xcbf2_9ce4_8422_2325, seed);
+    h = fnv(h, decl.model_identifier.as_bytes());
+    h = fnv(h, decl.model_name.as_bytes());
+    h = fnv(h, decl.version.as_bytes());
+    let mut i = 0;
+    while i < decl.variables.len() {
+        let v = &decl.variables[i];
+        h = fnv(h, v.name.as_bytes());
+        h = fnv_u64(h, v.vr as u64);
+        h = fnv_u64(h, v.causality as u64);
+        h = fnv_u64(h, v.variability as u64);
+        h = fnv_u64(
+            h,
+            match v.initial {
+                None => 0,
+                Some(Initial::Exact) => 1,
+                Some(Initial::Approx) => 2,
+                Some(Initial::Calculated) => 3,
+            },
+        );
+        h = match v.ty {
+            VarType::Real {
+                start,
+                unit,
+                min,
+                max,
+            } => fnv_opt_f64(
+                fnv_opt_f64(fnv_opt_str(fnv_opt_f64(fnv_u64(h, 10), start), unit), min),
+                max,
+            ),
+            VarType::Integer { start, min, max } => {
+                fnv_opt_i32(fnv_opt_i32(fnv_opt_i32(fnv_u64(h, 11), start), min), max)
+            }
+            VarType::Boolean { start } => fnv_u64(
+                fnv_u64(h, 12),
+                match start {
+                    None => 2,
+                    Some(true) => 1,
+                    Some(false) => 0,
+                },
+            ),
+        };
+        i += 1;
+    }
+    h
+}
+
+const HEX: &[u8; 16] = b"0123456789abcdef";
+
+/// The model's GUID, `{xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx}`, derived from the declaration.
+///
+/// Use it as `pub const GUID: [u8; 39] = fmi2::decl::guid(&DECL);` (38 characters + NUL), so
+/// the bytes are a constant in the shared library and [`guid_str`] gives the `&str` form.
+pub const fn guid(decl: &ModelDecl) -> [u8; 39] {
+    let a = hash_decl(decl, 1);
+    let b = hash_decl(decl, 2);
+    let mut bytes = [0u8; 16];
+    let mut i = 0;
+    while i < 8 {
+        bytes[i] = (a >> (8 * i)) as u8;
+        bytes[8 + i] = (b >> (8 * i)) as u8;
+        i += 1;
+    }
+    // Mark as an RFC 4122 version-8 (custom) UUID so tools that parse GUIDs accept it.
+    bytes[6] = (bytes[6] & 0x0f) | 0x80;
+    bytes[8] = (bytes[8] & 0x3f) | 0x80;
+    let mut out = [0u8; 39];
+    out[0] = b'{';
+    let mut o = 1;
+    let mut k = 0;
+    while k < 16 {
+        if k == 4 || k == 6 || k == 8 || k == 10 {
+            out[o] = b'-';
+            o += 1;
+        }
+        out[o] = HEX[(bytes[k] >> 4) as usize];
+        out[o + 1] = HEX[(bytes[k] & 0x0f) as usize];
+        o += 2;
+        k += 1;
+    }
+    out[37] = b'}';
+    out[38] = 0;
+    out
+}
+
+/// The GUID bytes of [`guid`] as a `&str` (without the trailing NUL).
+pub fn guid_str(guid: &[u8; 39]) -> &str {
+    // The bytes are ASCII hex digits, dashes and braces by construction.
+    std::str::from_utf8(&guid[..38]).unwrap_or("{invalid-guid}")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    static VARS: [Variable; 1] = [Variable {
+        name: "u",
+        vr: 0,
+        description: "input",
+        causality: Causality::Input,
+        variability: Variability::Continuous,
+        initial: None,
+        ty: VarType::Real {
+            start: Some(0.0),
+            unit: None,
+            min: None,
+            max: None,
+        },
+        dependencies: Dependencies::All,
+    }];
+
+    const fn decl(version: &'static str) -> ModelDecl {
+        ModelDecl {
+            model_identifier: "Demo",
+            model_name: "Demo",
+            description: "",
+            version,
+            units: &[],
+            log_categories: &[],
+            default_experiment: DefaultExperiment {
+                start_time: 0.0,
+                stop_time: 1.0,
+                step_size: 0.01,
+            },
+            variables: &VARS,
+        }
+    }
+
+    #[test]
+    fn guid_is_well_formed_and_tracks_the_declaration() {
+        const G1: [u8; 39] = guid(&decl("1"));
+        let g2 = guid(&decl("2"));
+        let s = guid_str(&G1);
+        assert_eq!(s.len(), 38);
+        assert!(s.starts_with('{') && s.ends_with('}'));
+        assert_eq!(s.matches('-').count(), 4);
+        assert_ne!(G1, g2, "a changed declaration must change the GUID");
+        assert_eq!(G1, guid(&decl("1")), "the GUID is deterministic");
+    }
+}

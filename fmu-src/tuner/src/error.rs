@@ -1,0 +1,90 @@
+//! Every way a design can fail. Solver results are never unwrapped: each failure is one of these.
+
+use std::fmt;
+
+/// Why a tuning request produced no gains.
+#[derive(Debug, Clone, PartialEq)]
+pub enum TuneError {
+    /// The request itself is malformed (dimensions, non-finite entries, Q not ⪰ 0, R not ≻ 0, ...).
+    InvalidInput(String),
+    /// The Riccati equation has no stabilising solution, e.g. (A, B) is not stabilisable
+    /// or (A, Q) has an unobservable mode on the imaginary axis.
+    Care(String),
+    /// A Lyapunov equation A'X + XA + Q = 0 is singular (λ_i + λ_j = 0 for some eigenvalues of A).
+    Lyapunov(String),
+    /// Clarabel refused the problem data (dimension or settings error).
+    SolverSetup(String),
+    /// Clarabel certified the LMIs infeasible: no common P̃, Y exists (e.g. the polytope contains
+    /// an unstabilisable member such as B = 0, which happens when B changes sign across vertices).
+    Infeasible { status: String, iterations: u32 },
+    /// Clarabel stopped without a usable answer (MaxIterations, NumericalError, InsufficientProgress,
+    /// AlmostSolved, ...). Only `Solved` is accepted, and even that is verified afterwards.
+    SolverFailed { status: String, iterations: u32 },
+    /// The solver reported success but the answer does not survive the post-verification.
+    Verification(VerificationFailure),
+}
+
+/// Which post-verification check an answer failed.
+#[derive(Debug, Clone, PartialEq)]
+pub enum VerificationFailure {
+    /// The recovered P̃ is not positive definite.
+    PtildeNotPositive { min_eigenvalue: f64 },
+    /// A_i − B_i K is not Hurwitz on vertex `vertex` (spectral abscissa in 1/s).
+    Unstable { vertex: usize, max_real_part: f64 },
+    /// The true LQR cost of K on vertex `vertex` exceeds the certified bound γ.
+    CostAboveBound { vertex: usize, cost: f64, bound: f64 },
+    /// The bound γ is below the unbeatable per-vertex LQR cost, so it cannot be a valid certificate.
+    BoundBelowLqr { vertex: usize, bound: f64, lqr_cost: f64 },
+    /// One vertex only: the LMI optimum must equal the LQR cost; a larger γ means a false optimum.
+    Suboptimal { bound: f64, lqr_cost: f64 },
+}
+
+impl fmt::Display for VerificationFailure {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::PtildeNotPositive { min_eigenvalue } => {
+                write!(f, "P̃ not positive definite (min eigenvalue {min_eigenvalue:e})")
+            }
+            Self::Unstable { vertex, max_real_part } => {
+                write!(f, "vertex {vertex}: A−BK not Hurwitz (max Re λ = {max_real_part:e} 1/s)")
+            }
+            Self::CostAboveBound { vertex, cost, bound } => {
+                write!(f, "vertex {vertex}: true cost {cost:e} exceeds the bound γ = {bound:e}")
+            }
+            Self::BoundBelowLqr { vertex, bound, lqr_cost } => write!(
+                f,
+                "vertex {vertex}: bound γ = {bound:e} is below that vertex's LQR cost {lqr_cost:e}"
+            ),
+            Self::Suboptimal { bound, lqr_cost } => write!(
+                f,
+                "single vertex: γ = {bound:e} is not the LQR optimum {lqr_cost:e} (false optimum)"
+            ),
+        }
+    }
+}
+
+impl fmt::Display for TuneError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::InvalidInput(s) => write!(f, "invalid input: {s}"),
+            Self::Care(s) => write!(f, "CARE has no stabilising solution: {s}"),
+            Self::Lyapunov(s) => write!(f, "Lyapunov equation singular: {s}"),
+            Self::SolverSetup(s) => write!(f, "Clarabel setup failed: {s}"),
+            Self::Infeasible { status, iterations } => {
+                write!(f, "LMIs infeasible (Clarabel {status} after {iterations} iterations)")
+            }
+            Self::SolverFailed { status, iterations } => {
+                write!(f, "Clarabel gave no usable answer ({status} after {iterations} iterations)")
+            }
+            Self::Verification(v) => write!(f, "answer rejected by post-verification: {v}"),
+        }
+    }
+}
+
+impl std::error::Error for TuneError {}
+
+impl From<VerificationFailure> for TuneError {
+    fn from(v: VerificationFailure) -> Self {
+        Self::Verification(v)
+    }
+}

@@ -1,0 +1,23 @@
+//! `sma-tune`: LQR-via-LMI tuning of the SMA finger PID (paper §V, eqs. 11–20).
+//!
+//! * [`care`]: nalgebra CARE solver (sign function + Newton–Kleinman), the oracle;
+//! * [`lyap`]: Lyapunov solve and spectral abscissa;
+//! * [`scaling`]: CARE-Cholesky scaling of the SDP data;
+//! * [`lmi`]: factor-form LMIs (15)–(17) on Clarabel PSD cones;
+//! * [`verify`]: stability and true-cost-vs-γ check on every vertex;
+//! * [`design`]: the entry points [`lmi_design`] and [`care_design`].
+
+pub mod care;
+pub mod design;
+pub mod error;
+pub mod lmi;
+pub mod lyap;
+pub mod scaling;
+pub mod verify;
+
+pub use care::{CareSolution, care};
+pub use design::{LmiDesign, LmiOptions, Objective, Vertex, Weights, care_design, lmi_design};
+pub use error::{TuneError, VerificationFailure};
+pub use lmi::SolverOptions;
+pub use scaling::ScalingMode;
+pub use verify::Verification;

@@ -1,0 +1,97 @@
+//! Post-verification of a gain, independent of the solver and of the scaling: on every vertex
+//! A_i − B_i K must be Hurwitz and its true LQR cost (one Lyapunov solve) must not exceed the
+//! certified bound γ. A solver's `Solved` status is not evidence; this is.
+
+use nalgebra::DMatrix;
+
+use crate::care::care;
+use crate::design::{Objective, Vertex, Weights};
+use crate::error::VerificationFailure;
+use crate::lyap::{lyapunov, spectral_abscissa};
+
+/// Relative slack allowed between the true cost and the bound (the SDP is solved to ~1e-10).
+pub const BOUND_REL_TOL: f64 = 1e-6;
+
+/// The check of one vertex.
+#[derive(Debug, Clone)]
+pub struct VertexCheck {
+    /// max Re λ(A_i − B_i K), 1/s.
+    pub max_real_part: f64,
+    /// True cost of K on this vertex: x0'P_K x0 (min-γ) or trace(W P_K) (trace objective).
+    pub cost: f64,
+    /// The same cost for this vertex's own LQR gain (a lower bound for any gain), if its CARE solves.
+    pub lqr_cost: Option<f64>,
+}
+
+/// The full verification record.
+#[derive(Debug, Clone)]
+pub struct Verification {
+    pub vertices: Vec<VertexCheck>,
+    /// The certified bound γ (or trace(W X)) in original units.
+    pub bound: f64,
+    /// max_i cost_i.
+    pub worst_cost: f64,
+    /// Index of the vertex with the worst cost.
+    pub worst_vertex: usize,
+    /// max_i lqr_cost_i: no common gain can do better than this.
+    pub lqr_lower_bound: Option<f64>,
+}
+
+/// The cost functional x0'Px or trace(WP) of a cost matrix P.
+pub fn cost_of(objective: &Objective, p: &DMatrix<f64>) -> f64 {
+    match objective {
+        Objective::MinGamma { x0 } => (x0.transpose() * p * x0)[(0, 0)],
+        Objective::MinTrace { w } => (w * p).trace(),
+    }
+}
+
+/// True cost matrix P_K of gain K on one vertex: (A−BK)'P + P(A−BK) + Q + K'RK = 0.
+/// Returns (P_K, spectral abscissa); `Err(abscissa)` if A − BK is not Hurwitz.
+pub fn closed_loop_cost(v: &Vertex, w: &Weights, k: &DMatrix<f64>) -> Result<(DMatrix<f64>, f64), f64> {
+    let a_cl = &v.a - &v.b * k;
+    let abscissa = spectral_abscissa(&a_cl).unwrap_or(f64::NAN);
+    if !(abscissa < 0.0) {
+        return Err(abscissa);
+    }
+    let rhs = &w.q + k.transpose() * &w.r * k;
+    lyapunov(&a_cl, &rhs).map(|p| (p, abscissa)).map_err(|_| abscissa)
+}
+
+/// Verifies K against the bound on every vertex. With one vertex the bound must also equal the
+/// LQR optimum (the single-vertex LMI is exact), which exposes false optima.
+pub fn verify(
+    vertices: &[Vertex],
+    weights: &Weights,
+    objective: &Objective,
+    k: &DMatrix<f64>,
+    bound: f64,
+) -> Result<Verification, VerificationFailure> {
+    let mut checks = Vec::with_capacity(vertices.len());
+    for (i, v) in vertices.iter().enumerate() {
+        let (p_k, max_real_part) = closed_loop_cost(v, weights, k)
+            .map_err(|s| VerificationFailure::Unstable { vertex: i, max_real_part: s })?;
+        let cost = cost_of(objective, &p_k);
+        if !(cost <= bound * (1.0 + BOUND_REL_TOL)) {
+            return Err(VerificationFailure::CostAboveBound { vertex: i, cost, bound });
+        }
+        let lqr_cost = care(&v.a, &v.b, &weights.q, &weights.r)
+            .ok()
+            .map(|s| cost_of(objective, &s.p));
+        checks.push(VertexCheck { max_real_part, cost, lqr_cost });
+    }
+    let (worst_vertex, worst_cost) = checks
+        .iter()
+        .enumerate()
+        .map(|(i, c)| (i, c.cost))
+        .fold((0, f64::NEG_INFINITY), |acc, x| if x.1 > acc.1 { x } else { acc });
+    let lqr_lower_bound = checks
+        .iter()
+        .map(|c| c.lqr_cost)
+        .try_fold(f64::NEG_INFINITY, |acc, c| c.map(|c| acc.max(c)));
+    if let (1, Some(lqr)) = (checks.len(), lqr_lower_bound)
+        && bound > lqr * (1.0 + BOUND_REL_TOL)
+    {
+        return Err(VerificationFailure::Suboptimal { bound, lqr_cost: lqr });
+    }
+    Ok(Verification { vertices: checks, bound, worst_cost, worst_vertex, lqr_lower_bound })
+}

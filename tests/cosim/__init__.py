@@ -1,0 +1,1 @@
+"""Co-simulation of the project's FMUs with fmpy as the master."""

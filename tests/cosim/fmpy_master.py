@@ -1,0 +1,137 @@
+"""A small fixed-step co-simulation master built on fmpy's FMI 2.0 CS API.
+
+Every component steps from t to t + h with the inputs it was given at t (Jacobi scheme):
+outputs are read, routed along the connections, then all components step. This is what
+OSP libcosim's fixed-step algorithm and ecos do, so the three masters can be compared.
+"""
+
+from dataclasses import dataclass, field
+import shutil
+
+import numpy as np
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+
+
+@dataclass
+class Component:
+    """One FMU instance in the system."""
+
+    name: str
+    fmu_path: str
+    start_values: dict = field(default_factory=dict)
+
+
+@dataclass
+class Connection:
+    """Output `src_var` of `src` feeds input `dst_var` of `dst`."""
+
+    src: str
+    src_var: str
+    dst: str
+    dst_var: str
+
+
+class _Live:
+    """An instantiated FMU and the value references of its variables."""
+
+    def __init__(self, component, logger):
+        self.name = component.name
+        self.unzip_dir = extract(component.fmu_path)
+        md = read_model_description(component.fmu_path)
+        self.variables = {v.name: v for v in md.modelVariables}
+        self.slave = FMU2Slave(
+            guid=md.guid,
+            unzipDirectory=self.unzip_dir,
+            modelIdentifier=md.coSimulation.modelIdentifier,
+            instanceName=component.name,
+        )
+        callbacks = None if logger is None else _callbacks(logger)
+        self.slave.instantiate(callbacks=callbacks, loggingOn=logger is not None)
+        self._start_values = component.start_values
+
+    def vr(self, name):
+        return self.variables[name].valueReference
+
+    def set(self, name, value):
+        v = self.variables[name]
+        if v.type == "Boolean":
+            self.slave.setBoolean([v.valueReference], [bool(value)])
+        elif v.type in ("Integer", "Enumeration"):
+            self.slave.setInteger([v.valueReference], [int(value)])
+        else:
+            self.slave.setReal([v.valueReference], [float(value)])
+
+    def get(self, name):
+        v = self.variables[name]
+        if v.type == "Boolean":
+            return self.slave.getBoolean([v.valueReference])[0]
+        if v.type in ("Integer", "Enumeration"):
+            return self.slave.getInteger([v.valueReference])[0]
+        return self.slave.getReal([v.valueReference])[0]
+
+    def apply_start_values(self):
+        for name, value in self._start_values.items():
+            self.set(name, value)
+
+    def close(self):
+        self.slave.terminate()
+        self.slave.freeInstance()
+        shutil.rmtree(self.unzip_dir, ignore_errors=True)
+
+
+def _callbacks(logger):
+    from fmpy.fmi2 import fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
+    from fmpy.fmi2 import fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE
+    from fmpy import calloc, free
+    from fmpy.logging import addLoggerProxy
+
+    callbacks = fmi2CallbackFunctions()
+    callbacks.logger = fmi2CallbackLoggerTYPE(logger)
+    callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+    callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+    addLoggerProxy(callbacks)
+    return callbacks
+
+
+def simulate(components, connections, stop_time, step_size, record, logger=None):
+    """Runs the system from 0 to `stop_time` with a fixed communication step.
+
+    `record` lists (component, variable) pairs; returns a structured array with a `time`
+    column and one column `<component>.<variable>` per recorded pair, sampled at every
+    communication point (values after the step that ends there).
+    """
+    live = {c.name: _Live(c, logger) for c in components}
+    try:
+        for lc in live.values():
+            lc.slave.setupExperiment(startTime=0.0, stopTime=stop_time)
+            lc.apply_start_values()
+            lc.slave.enterInitializationMode()
+        for lc in live.values():
+            lc.apply_start_values()
+        _route(live, connections)
+        for lc in live.values():
+            lc.slave.exitInitializationMode()
+        n_steps = int(round(stop_time / step_size))
+        rows = [_sample(live, record, 0.0)]
+        for k in range(n_steps):
+            t = k * step_size
+            _route(live, connections)
+            for lc in live.values():
+                lc.slave.doStep(currentCommunicationPoint=t, communicationStepSize=step_size)
+            rows.append(_sample(live, record, (k + 1) * step_size))
+        dtype = [("time", float)] + [(f"{c}.{v}", float) for c, v in record]
+        return np.array(rows, dtype=dtype)
+    finally:
+        for lc in live.values():
+            lc.close()
+
+
+def _route(live, connections):
+    values = [(c, live[c.src].get(c.src_var)) for c in connections]
+    for c, value in values:
+        live[c.dst].set(c.dst_var, value)
+
+
+def _sample(live, record, t):
+    return tuple([t] + [float(live[c].get(v)) for c, v in record])
