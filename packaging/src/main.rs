@@ -1,1 +1,80 @@
-fn main() {}
+//! `cargo run --release -p packaging`: builds every FMU of the table in `fmus.rs` into
+//! dist/, then (once the lead adds them) prints the physics open-loop table and runs the
+//! closed-loop demo.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use model_description::Generation;
+use packaging::Error;
+use packaging::cargo::Workspace;
+use packaging::fmu::write_fmu_at;
+use packaging::fmus::{Fmu, fmus};
+
+fn main() -> ExitCode {
+    match run() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("packaging failed: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run() -> Result<(), Error> {
+    let workspace = Workspace::locate()?;
+    // One generation time for every FMU of this run (and every zip entry in them).
+    let generation = Generation::from_env()?;
+    let dist = workspace.root.join("dist");
+    std::fs::create_dir_all(&dist).map_err(Error::io(format!("creating {}", dist.display())))?;
+    let mut written = Vec::new();
+    for fmu in fmus() {
+        let out = package(&workspace, &fmu, &dist, &generation)?;
+        println!("wrote {}", describe(&out)?);
+        written.push(out);
+    }
+    remove_stale_fmus(&dist, &written)?;
+
+    // HOOK (physics open-loop table): print the plant's open-loop response here.
+
+    // HOOK (closed-loop demo): after packaging, run the closed-loop demo on dist/*.fmu here.
+
+    Ok(())
+}
+
+/// Builds `fmu`'s crate and writes `dist/<modelIdentifier>.fmu`.
+fn package(
+    workspace: &Workspace,
+    fmu: &Fmu,
+    dist: &Path,
+    generation: &Generation,
+) -> Result<PathBuf, Error> {
+    workspace.build_release(fmu.package)?;
+    let so = workspace.release_library(fmu.package)?;
+    let out = dist.join(format!("{}.fmu", fmu.decl.model_identifier));
+    write_fmu_at(fmu.decl, fmu.guid, &so, fmu.assumptions, &out, generation)?;
+    Ok(out)
+}
+
+/// Deletes dist/*.fmu this run did not write (an FMU dropped from the table), so the tests,
+/// which check every .fmu in dist/, never see one.
+fn remove_stale_fmus(dist: &Path, written: &[PathBuf]) -> Result<(), Error> {
+    let entries =
+        std::fs::read_dir(dist).map_err(Error::io(format!("listing {}", dist.display())))?;
+    for entry in entries {
+        let path = entry
+            .map_err(Error::io(format!("listing {}", dist.display())))?
+            .path();
+        if path.extension().is_some_and(|e| e == "fmu") && !written.contains(&path) {
+            std::fs::remove_file(&path)
+                .map_err(Error::io(format!("removing stale {}", path.display())))?;
+            println!("removed stale {}", path.display());
+        }
+    }
+    Ok(())
+}
+
+fn describe(path: &Path) -> Result<String, Error> {
+    let meta = std::fs::metadata(path).map_err(Error::io(format!("reading {}", path.display())))?;
+    Ok(format!("{} ({} bytes)", path.display(), meta.len()))
+}

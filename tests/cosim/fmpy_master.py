@@ -12,6 +12,8 @@ import numpy as np
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
+from slave_util import CALLBACKS
+
 
 @dataclass
 class Component:
@@ -35,7 +37,7 @@ class Connection:
 class _Live:
     """An instantiated FMU and the value references of its variables."""
 
-    def __init__(self, component, logger):
+    def __init__(self, component, logging):
         self.name = component.name
         self.unzip_dir = extract(component.fmu_path)
         md = read_model_description(component.fmu_path)
@@ -46,8 +48,9 @@ class _Live:
             modelIdentifier=md.coSimulation.modelIdentifier,
             instanceName=component.name,
         )
-        callbacks = None if logger is None else _callbacks(logger)
-        self.slave.instantiate(callbacks=callbacks, loggingOn=logger is not None)
+        # fmpy's logging proxy has one process-wide target, so every instance shares the
+        # recording callbacks of slave_util; `logging` only switches the FMU's own logging on.
+        self.slave.instantiate(callbacks=CALLBACKS, loggingOn=logging)
         self._start_values = component.start_values
 
     def vr(self, name):
@@ -80,28 +83,16 @@ class _Live:
         shutil.rmtree(self.unzip_dir, ignore_errors=True)
 
 
-def _callbacks(logger):
-    from fmpy.fmi2 import fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
-    from fmpy.fmi2 import fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE
-    from fmpy import calloc, free
-    from fmpy.logging import addLoggerProxy
-
-    callbacks = fmi2CallbackFunctions()
-    callbacks.logger = fmi2CallbackLoggerTYPE(logger)
-    callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-    callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-    addLoggerProxy(callbacks)
-    return callbacks
 
 
-def simulate(components, connections, stop_time, step_size, record, logger=None):
+def simulate(components, connections, stop_time, step_size, record, logging=False):
     """Runs the system from 0 to `stop_time` with a fixed communication step.
 
     `record` lists (component, variable) pairs; returns a structured array with a `time`
     column and one column `<component>.<variable>` per recorded pair, sampled at every
     communication point (values after the step that ends there).
     """
-    live = {c.name: _Live(c, logger) for c in components}
+    live = {c.name: _Live(c, logging) for c in components}
     try:
         for lc in live.values():
             lc.slave.setupExperiment(startTime=0.0, stopTime=stop_time)

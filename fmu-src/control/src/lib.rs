@@ -5,6 +5,7 @@
 
 pub mod feedforward;
 pub mod pid;
+pub mod tuned_gains;
 
 pub use feedforward::{FeedForward, FeedForwardError};
 pub use pid::{Pid, PidError, PidParams};

@@ -36,14 +36,23 @@ pub trait Model: Sized + Send + 'static {
 
     /// Builds the model from the values set before and during initialization mode
     /// (called by `fmi2ExitInitializationMode`); must also set the outputs in `vars`.
+    ///
+    /// May be called more than once per initialization: a `fmi2Get*` in initialization mode
+    /// builds the model early so the outputs it returns are consistent, and Exit builds it
+    /// again if values were set since. So it must depend only on `vars` and `start_time`.
     fn initialize(vars: &mut Self::Vars, start_time: f64) -> Result<Self, String>;
 
     /// Advances from `t` to `t + h` (h > 0, checked by the layer) with the inputs in `vars`
     /// held over the step, and writes the outputs at `t + h` into `vars`.
+    ///
+    /// This is the per-step path: it should not allocate (the layer's own part does not).
+    /// An `Err` puts the instance into the error state; a panic is caught and answered with
+    /// `fmi2Fatal`.
     fn do_step(&mut self, vars: &mut Self::Vars, t: f64, h: f64) -> Result<(), String>;
 
-    /// Called after tunable parameters were set at a communication point; may reject them
-    /// (the layer then restores the previous values).
+    /// Called after tunable parameters were set at a communication point (once per
+    /// `fmi2Set*` call that set any); may reject them: the layer then restores every value
+    /// of that call and answers `fmi2Error` with the message.
     fn tunables_changed(&mut self, vars: &Self::Vars) -> Result<(), String> {
         let _ = vars;
         Ok(())

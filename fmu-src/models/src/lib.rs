@@ -1,1 +1,7 @@
-//! placeholder
+//! The three FMUs' interfaces and behaviour, written against `fmi2::Model`: each module
+//! declares its variables once and maps them onto the plain-Rust physics or controller.
+//! Nothing here touches a pointer; the thin cdylib crates (fmu-src/SmaFinger, …) export them.
+
+pub mod finger;
+pub mod pid;
+pub mod units;

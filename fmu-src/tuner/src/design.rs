@@ -8,9 +8,9 @@ use nalgebra::{DMatrix, DVector};
 use crate::care::{CareSolution, care, check_weights};
 use crate::error::{TuneError, VerificationFailure};
 use crate::lmi::{ScaledLmi, ScaledObjective, SolverOptions, solve_lmi};
-use crate::lyap::min_eigenvalue;
+use crate::lyap::{min_eigenvalue, spectral_abscissa};
 use crate::scaling::{Scaling, ScalingMode, psd_factor};
-use crate::verify::{Verification, verify};
+use crate::verify::{Verification, cost_of, verify};
 
 /// One linear plant ẋ = A x + B u (a vertex of the polytope).
 #[derive(Debug, Clone, PartialEq)]
@@ -68,6 +68,8 @@ pub struct LmiDesign {
     pub verification: Verification,
     /// Clarabel iterations.
     pub iterations: u32,
+    /// Clarabel's status ("Solved" or "AlmostSolved"); the verification is what counts.
+    pub status: String,
     /// Scaling actually applied.
     pub scaling: ScalingMode,
     /// Wall-clock time of the whole call (set-up, scaling CARE, solve, verification), s.
@@ -128,6 +130,7 @@ pub fn lmi_design(
             Objective::MinTrace { w } => ScaledObjective::MinTrace(scaling.trace_weight(w)),
         },
     };
+    let lqr_costs = diagnose_polytope(vertices, weights, objective)?;
     let sol = solve_lmi(&problem, &opts.solver)?;
     let chol = sol.ptilde.clone().cholesky().ok_or(VerificationFailure::PtildeNotPositive {
         min_eigenvalue: min_eigenvalue(&sol.ptilde),
@@ -136,16 +139,50 @@ pub fn lmi_design(
     let k_hat = -chol.solve(&sol.y.transpose()).transpose();
     let k = scaling.gain_back(&k_hat);
     let bound = scaling.cost_back(sol.objective_value);
-    let verification = verify(vertices, weights, objective, &k, bound)?;
+    let verification = verify(vertices, weights, objective, &k, bound, Some(&lqr_costs))?;
     Ok(LmiDesign {
         ptilde: scaling.ptilde_back(&sol.ptilde),
         k,
         bound,
         verification,
         iterations: sol.iterations,
+        status: sol.status,
         scaling: scaling.applied,
         wall_time: started.elapsed().as_secs_f64(),
     })
+}
+
+/// Cheap checks that certify infeasibility before the SDP is attempted (an interior-point solver
+/// meets these weakly infeasible problems as AlmostSolved/InsufficientProgress, not as a clean
+/// certificate). Returns the per-vertex LQR costs (lower bounds for the robust cost).
+fn diagnose_polytope(vertices: &[Vertex], weights: &Weights, objective: &Objective) -> Result<Vec<f64>, TuneError> {
+    let mut costs = Vec::with_capacity(vertices.len());
+    for (i, v) in vertices.iter().enumerate() {
+        let sol = care(&v.a, &v.b, &weights.q, &weights.r)
+            .map_err(|e| TuneError::VertexNotStabilisable { vertex: i, reason: e.to_string() })?;
+        costs.push(cost_of(objective, &sol.p));
+    }
+    for i in 0..vertices.len() {
+        for j in i + 1..vertices.len() {
+            let (bi, bj) = (&vertices[i].b, &vertices[j].b);
+            let d = bi - bj;
+            let dd = d.norm_squared();
+            if dd == 0.0 {
+                continue;
+            }
+            // λ minimising ‖λ B_i + (1−λ) B_j‖ = ‖B_j + λ d‖.
+            let lambda = (-(bj.dot(&d)) / dd).clamp(0.0, 1.0);
+            let b_min = bj + &d * lambda;
+            if b_min.norm() > 1e-9 * bi.norm().max(bj.norm()) {
+                continue;
+            }
+            let a = &vertices[i].a * lambda + &vertices[j].a * (1.0 - lambda);
+            if !spectral_abscissa(&a).is_some_and(|s| s < 0.0) {
+                return Err(TuneError::InputVanishesInPolytope { vertices: (i, j), lambda });
+            }
+        }
+    }
+    Ok(costs)
 }
 
 /// The CARE/LQR design of one vertex (the oracle).

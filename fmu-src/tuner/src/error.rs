@@ -10,6 +10,13 @@ pub enum TuneError {
     /// The Riccati equation has no stabilising solution, e.g. (A, B) is not stabilisable
     /// or (A, Q) has an unobservable mode on the imaginary axis.
     Care(String),
+    /// Vertex `vertex` has no stabilising LQR solution, so no common design exists: (A_i, B_i) is
+    /// not stabilisable, or (Q, A_i) has an unobservable mode on the imaginary axis.
+    VertexNotStabilisable { vertex: usize, reason: String },
+    /// The input matrix passes through zero on the edge between two vertices (B changes sign),
+    /// and the plant there, A = λA_i + (1−λ)A_j with B = 0, is not Hurwitz: the polytope contains
+    /// an unstabilisable plant, so the robust LMIs are infeasible.
+    InputVanishesInPolytope { vertices: (usize, usize), lambda: f64 },
     /// A Lyapunov equation A'X + XA + Q = 0 is singular (λ_i + λ_j = 0 for some eigenvalues of A).
     Lyapunov(String),
     /// Clarabel refused the problem data (dimension or settings error).
@@ -18,8 +25,10 @@ pub enum TuneError {
     /// an unstabilisable member such as B = 0, which happens when B changes sign across vertices).
     Infeasible { status: String, iterations: u32 },
     /// Clarabel stopped without a usable answer (MaxIterations, NumericalError, InsufficientProgress,
-    /// AlmostSolved, ...). Only `Solved` is accepted, and even that is verified afterwards.
+    /// ...). `Solved` and `AlmostSolved` answers go on to the post-verification instead.
     SolverFailed { status: String, iterations: u32 },
+    /// The verified LMI answer and the CARE oracle disagree on a single vertex (they must not).
+    OracleMismatch { rel_diff: f64 },
     /// The solver reported success but the answer does not survive the post-verification.
     Verification(VerificationFailure),
 }
@@ -68,6 +77,14 @@ impl fmt::Display for TuneError {
         match self {
             Self::InvalidInput(s) => write!(f, "invalid input: {s}"),
             Self::Care(s) => write!(f, "CARE has no stabilising solution: {s}"),
+            Self::VertexNotStabilisable { vertex, reason } => {
+                write!(f, "vertex {vertex} has no stabilising LQR solution ({reason}); no common design exists")
+            }
+            Self::InputVanishesInPolytope { vertices: (i, j), lambda } => write!(
+                f,
+                "B changes sign between vertices {i} and {j} (B = 0 at λ = {lambda:.4}) and that plant is not \
+                 Hurwitz: the polytope contains an unstabilisable plant, the robust LMIs are infeasible"
+            ),
             Self::Lyapunov(s) => write!(f, "Lyapunov equation singular: {s}"),
             Self::SolverSetup(s) => write!(f, "Clarabel setup failed: {s}"),
             Self::Infeasible { status, iterations } => {
@@ -75,6 +92,9 @@ impl fmt::Display for TuneError {
             }
             Self::SolverFailed { status, iterations } => {
                 write!(f, "Clarabel gave no usable answer ({status} after {iterations} iterations)")
+            }
+            Self::OracleMismatch { rel_diff } => {
+                write!(f, "LMI and CARE gains differ by {rel_diff:e} on a single vertex")
             }
             Self::Verification(v) => write!(f, "answer rejected by post-verification: {v}"),
         }

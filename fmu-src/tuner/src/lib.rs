@@ -5,11 +5,19 @@
 //! * [`scaling`]: CARE-Cholesky scaling of the SDP data;
 //! * [`lmi`]: factor-form LMIs (15)–(17) on Clarabel PSD cones;
 //! * [`verify`]: stability and true-cost-vs-γ check on every vertex;
-//! * [`design`]: the entry points [`lmi_design`] and [`care_design`].
+//! * [`design`]: the entry points [`lmi_design`] and [`care_design`];
+//! * [`linearise`]: the finger at the Table I points (eqs. 8–10, 20, corrected);
+//! * [`closed_loop`]: the nonlinear Fig. 7 loop, to judge gains;
+//! * [`default_design`]: the finger's default gains and why;
+//! * [`gains_file`]: the PID FMU's defaults file.
 
 pub mod care;
+pub mod closed_loop;
+pub mod default_design;
 pub mod design;
 pub mod error;
+pub mod gains_file;
+pub mod linearise;
 pub mod lmi;
 pub mod lyap;
 pub mod scaling;
@@ -18,6 +26,7 @@ pub mod verify;
 pub use care::{CareSolution, care};
 pub use design::{LmiDesign, LmiOptions, Objective, Vertex, Weights, care_design, lmi_design};
 pub use error::{TuneError, VerificationFailure};
+pub use gains_file::PidGains;
 pub use lmi::SolverOptions;
 pub use scaling::ScalingMode;
 pub use verify::Verification;

@@ -66,6 +66,8 @@ pub struct LmiSolution {
     pub iterations: u32,
     /// Clarabel's own solve time (s).
     pub solve_time: f64,
+    /// Clarabel's status, "Solved" or "AlmostSolved" (not evidence of anything; see verify.rs).
+    pub status: String,
 }
 
 /// Index layout of the decision vector.
@@ -185,7 +187,9 @@ fn svec_into(out: &mut Vec<f64>, f: &DMatrix<f64>) {
     }
 }
 
-/// Assembles and solves the SDP. Returns the scaled (P̃, Y, objective) on `Solved` only.
+/// Assembles and solves the SDP. Returns the scaled (P̃, Y, objective) when Clarabel ends
+/// `Solved` or `AlmostSolved` (reduced accuracy; often as accurate, see docs): neither status is
+/// trusted, the caller verifies. Infeasibility certificates and other stops are errors.
 pub fn solve_lmi(p: &ScaledLmi, opts: &SolverOptions) -> Result<LmiSolution, TuneError> {
     let n = p.qh.nrows();
     let m = p.rh.nrows();
@@ -259,7 +263,7 @@ pub fn solve_lmi(p: &ScaledLmi, opts: &SolverOptions) -> Result<LmiSolution, Tun
     let status = sol.status;
     let iterations = sol.iterations;
     match status {
-        SolverStatus::Solved => {}
+        SolverStatus::Solved | SolverStatus::AlmostSolved => {}
         SolverStatus::PrimalInfeasible
         | SolverStatus::AlmostPrimalInfeasible
         | SolverStatus::DualInfeasible
@@ -275,5 +279,5 @@ pub fn solve_lmi(p: &ScaledLmi, opts: &SolverOptions) -> Result<LmiSolution, Tun
     let ptilde = lay.sym(&x[..lay.n_sym()]);
     let y = DMatrix::from_column_slice(m, n, &x[lay.n_sym()..off]);
     let objective_value = c.iter().zip(x.iter()).map(|(ci, xi)| ci * xi).sum();
-    Ok(LmiSolution { ptilde, y, objective_value, iterations, solve_time: sol.solve_time })
+    Ok(LmiSolution { ptilde, y, objective_value, iterations, solve_time: sol.solve_time, status: format!("{status:?}") })
 }

@@ -59,12 +59,14 @@ pub fn closed_loop_cost(v: &Vertex, w: &Weights, k: &DMatrix<f64>) -> Result<(DM
 
 /// Verifies K against the bound on every vertex. With one vertex the bound must also equal the
 /// LQR optimum (the single-vertex LMI is exact), which exposes false optima.
+/// `lqr_costs` are the per-vertex LQR costs if already known (else they are computed here).
 pub fn verify(
     vertices: &[Vertex],
     weights: &Weights,
     objective: &Objective,
     k: &DMatrix<f64>,
     bound: f64,
+    lqr_costs: Option<&[f64]>,
 ) -> Result<Verification, VerificationFailure> {
     let mut checks = Vec::with_capacity(vertices.len());
     for (i, v) in vertices.iter().enumerate() {
@@ -74,9 +76,10 @@ pub fn verify(
         if !(cost <= bound * (1.0 + BOUND_REL_TOL)) {
             return Err(VerificationFailure::CostAboveBound { vertex: i, cost, bound });
         }
-        let lqr_cost = care(&v.a, &v.b, &weights.q, &weights.r)
-            .ok()
-            .map(|s| cost_of(objective, &s.p));
+        let lqr_cost = match lqr_costs {
+            Some(c) => c.get(i).copied(),
+            None => care(&v.a, &v.b, &weights.q, &weights.r).ok().map(|s| cost_of(objective, &s.p)),
+        };
         checks.push(VertexCheck { max_real_part, cost, lqr_cost });
     }
     let (worst_vertex, worst_cost) = checks

@@ -1,0 +1,284 @@
+//! FMU states (spec 2.1.8): snapshots of an instance, held by the instance, and their
+//! serialized form.
+//!
+//! A snapshot is kept in its serialized form, so `fmi2SetFMUstate` and
+//! `fmi2DeSerializeFMUstate` run through the same validating decoder. Format (little-endian):
+//!
+//! ```text
+//! magic "FMI2SNAP" | format version u32 | payload length u64 | payload | FNV-1a-64 of all before
+//! payload: GUID | life-cycle state | dirty | startTime | stopTime? | time | lastSuccessfulTime
+//!          | Vars::save | model present? | Model::save
+//! ```
+//!
+//! Bytes of another format version, another model (GUID), truncated or with any byte
+//! changed are refused with a message saying which.
+//!
+//! The handle given to the master is the address of a boxed snapshot the instance owns. It
+//! is only ever compared with the addresses the instance handed out, never dereferenced,
+//! so a foreign or stale handle is an error, not undefined behaviour; FreeInstance frees
+//! whatever the master did not.
+
+use std::ffi::c_void;
+
+use crate::instance::{Answer, Failure, Instance};
+use crate::logging::Logger;
+use crate::model::{Model, Variables};
+use crate::snapshot::{Reader, Writer};
+use crate::state::State;
+
+const MAGIC: &[u8; 8] = b"FMI2SNAP";
+/// Bump when the payload layout changes; old snapshots are then refused, not misread.
+const FORMAT_VERSION: u32 = 1;
+const HEADER: usize = 8 + 4 + 8;
+const CHECKSUM: usize = 8;
+
+fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, b| {
+        (h ^ *b as u64).wrapping_mul(0x0000_0100_0000_01b3)
+    })
+}
+
+/// One snapshot: its serialized bytes.
+#[derive(Debug)]
+pub(crate) struct Snapshot {
+    bytes: Vec<u8>,
+}
+
+/// The snapshots an instance handed out and the master has not freed.
+#[derive(Debug, Default)]
+pub(crate) struct FmuStates {
+    #[expect(
+        clippy::vec_box,
+        reason = "a snapshot's address is its handle, so it must not move when the Vec grows"
+    )]
+    owned: Vec<Box<Snapshot>>,
+}
+
+impl FmuStates {
+    fn handle(s: &Snapshot) -> *mut c_void {
+        s as *const Snapshot as *mut c_void
+    }
+
+    fn position(&self, handle: *mut c_void) -> Option<usize> {
+        self.owned.iter().position(|s| Self::handle(s) == handle)
+    }
+
+    /// Stores `bytes` in the snapshot `existing` (if non-NULL, it must be ours) or in a new one.
+    fn store(&mut self, existing: *mut c_void, bytes: Vec<u8>) -> Answer<*mut c_void> {
+        if existing.is_null() {
+            let snapshot = Box::new(Snapshot { bytes });
+            let handle = Self::handle(&snapshot);
+            self.owned.push(snapshot);
+            return Ok(handle);
+        }
+        match self.position(existing) {
+            Some(i) => {
+                self.owned[i].bytes = bytes;
+                Ok(existing)
+            }
+            None => Err(unknown_handle(existing)),
+        }
+    }
+
+    fn bytes(&self, handle: *mut c_void) -> Answer<&[u8]> {
+        match self.position(handle) {
+            Some(i) => Ok(&self.owned[i].bytes),
+            None => Err(unknown_handle(handle)),
+        }
+    }
+
+    pub(crate) fn len(&self) -> usize {
+        self.owned.len()
+    }
+}
+
+fn unknown_handle(handle: *mut c_void) -> Failure {
+    Failure::error(format!(
+        "FMU state {handle:?} was not created by this instance (or was already freed)"
+    ))
+}
+
+/// A snapshot's content, decoded and checked.
+struct Decoded<M: Model> {
+    state: State,
+    dirty: bool,
+    start_time: f64,
+    stop_time: Option<f64>,
+    time: f64,
+    last_successful_time: f64,
+    vars: M::Vars,
+    model: Option<M>,
+}
+
+fn encode<M: Model>(inst: &Instance<M>) -> Vec<u8> {
+    let mut w = Writer::new();
+    w.blob(&M::GUID[..38]);
+    w.u32(inst.state.code());
+    w.bool(inst.dirty);
+    w.f64(inst.start_time);
+    w.bool(inst.stop_time.is_some());
+    w.f64(inst.stop_time.unwrap_or(0.0));
+    w.f64(inst.time);
+    w.f64(inst.last_successful_time);
+    inst.vars.save(&mut w);
+    w.bool(inst.model.is_some());
+    if let Some(model) = &inst.model {
+        model.save(&mut w);
+    }
+    let payload = w.bytes;
+    let mut out = Vec::with_capacity(HEADER + payload.len() + CHECKSUM);
+    out.extend_from_slice(MAGIC);
+    out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+    out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+    out.extend_from_slice(&payload);
+    let sum = fnv1a(&out);
+    out.extend_from_slice(&sum.to_le_bytes());
+    out
+}
+
+fn decode<M: Model>(bytes: &[u8]) -> Result<Decoded<M>, String> {
+    if bytes.len() < HEADER + CHECKSUM {
+        return Err(format!(
+            "the FMU state is truncated: {} bytes, the header alone is {}",
+            bytes.len(),
+            HEADER + CHECKSUM
+        ));
+    }
+    if &bytes[..8] != MAGIC {
+        return Err("these bytes are not an FMU state of this FMU (wrong magic number)".into());
+    }
+    let version = u32::from_le_bytes(bytes[8..12].try_into().unwrap_or_default());
+    if version != FORMAT_VERSION {
+        return Err(format!(
+            "FMU state format version {version}; this FMU reads version {FORMAT_VERSION}"
+        ));
+    }
+    let payload_len = u64::from_le_bytes(bytes[12..20].try_into().unwrap_or_default());
+    let expected = usize::try_from(payload_len)
+        .ok()
+        .and_then(|n| n.checked_add(HEADER + CHECKSUM));
+    match expected {
+        Some(n) if n == bytes.len() => {}
+        Some(n) if n > bytes.len() => {
+            return Err(format!(
+                "the FMU state is truncated: {} of {n} bytes",
+                bytes.len()
+            ));
+        }
+        Some(n) => {
+            return Err(format!(
+                "the FMU state has {} unexpected trailing bytes",
+                bytes.len() - n
+            ));
+        }
+        None => {
+            return Err(format!(
+                "the FMU state claims an impossible length {payload_len}"
+            ));
+        }
+    }
+    let (body, sum) = bytes.split_at(bytes.len() - CHECKSUM);
+    if fnv1a(body) != u64::from_le_bytes(sum.try_into().unwrap_or_default()) {
+        return Err("the FMU state's checksum does not match: the bytes were altered".into());
+    }
+    let mut r = Reader::new(&body[HEADER..]);
+    let guid = r.blob()?;
+    if guid != &M::GUID[..38] {
+        return Err(format!(
+            "the FMU state belongs to another FMU (GUID {}; this FMU is {})",
+            String::from_utf8_lossy(guid),
+            crate::decl::guid_str(M::GUID)
+        ));
+    }
+    let code = r.u32()?;
+    let state = State::from_code(code)
+        .filter(|s| !matches!(s, State::StepInProgress | State::Fatal))
+        .ok_or_else(|| format!("the FMU state holds an impossible life-cycle state {code}"))?;
+    let dirty = r.bool()?;
+    let start_time = r.finite_f64()?;
+    let has_stop = r.bool()?;
+    let stop = r.f64()?;
+    let time = r.finite_f64()?;
+    let last_successful_time = r.finite_f64()?;
+    let vars = <M::Vars as Variables>::load(&mut r)?;
+    let model = if r.bool()? {
+        Some(M::load(&vars, &mut r)?)
+    } else {
+        None
+    };
+    r.finish()?;
+    if state.has_model() && model.is_none() {
+        return Err(format!(
+            "the FMU state is in {} but holds no model",
+            state.name()
+        ));
+    }
+    Ok(Decoded {
+        state,
+        dirty,
+        start_time,
+        stop_time: has_stop.then_some(stop),
+        time,
+        last_successful_time,
+        vars,
+        model,
+    })
+}
+
+impl<M: Model> Instance<M> {
+    /// `fmi2GetFMUstate`: a new snapshot, or `existing` overwritten.
+    pub(crate) fn get_fmu_state(&mut self, existing: *mut c_void) -> Answer<*mut c_void> {
+        let bytes = encode(self);
+        self.fmu_states.store(existing, bytes)
+    }
+
+    /// `fmi2SetFMUstate`: everything but the logging settings and the snapshots themselves.
+    pub(crate) fn set_fmu_state(&mut self, handle: *mut c_void, log: &Logger) -> Answer {
+        let decoded = decode::<M>(self.fmu_states.bytes(handle)?).map_err(Failure::error)?;
+        self.state = decoded.state;
+        self.dirty = decoded.dirty;
+        self.start_time = decoded.start_time;
+        self.stop_time = decoded.stop_time;
+        self.time = decoded.time;
+        self.last_successful_time = decoded.last_successful_time;
+        self.vars = decoded.vars;
+        self.model = decoded.model;
+        log.event(|| {
+            format!(
+                "FMU state restored: {} at t = {}",
+                self.state.name(),
+                self.time
+            )
+        });
+        Ok(())
+    }
+
+    /// `fmi2FreeFMUstate`: NULL is a no-op.
+    pub(crate) fn free_fmu_state(&mut self, handle: *mut c_void) -> Answer {
+        if handle.is_null() {
+            return Ok(());
+        }
+        match self.fmu_states.position(handle) {
+            Some(i) => {
+                self.fmu_states.owned.swap_remove(i);
+                Ok(())
+            }
+            None => Err(unknown_handle(handle)),
+        }
+    }
+
+    pub(crate) fn serialized_fmu_state(&self, handle: *mut c_void) -> Answer<&[u8]> {
+        self.fmu_states.bytes(handle)
+    }
+
+    /// `fmi2DeSerializeFMUstate`: the bytes are fully decoded (so checked) before they are
+    /// accepted, into `existing` or a new snapshot.
+    pub(crate) fn deserialize_fmu_state(
+        &mut self,
+        bytes: &[u8],
+        existing: *mut c_void,
+    ) -> Answer<*mut c_void> {
+        decode::<M>(bytes).map_err(Failure::error)?;
+        self.fmu_states.store(existing, bytes.to_vec())
+    }
+}

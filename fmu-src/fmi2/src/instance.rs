@@ -1,0 +1,494 @@
+//! One FMU instance in safe Rust: life cycle, checked variable access, stepping. The C
+//! boundary (`ffi`) turns pointers into slices, checks the call against the state machine,
+//! and calls these methods; every `Err` here becomes a logged `fmi2Error` (or `fmi2Discard`).
+
+use std::path::{Path, PathBuf};
+
+use crate::decl::{Causality, VarType, Variable};
+use crate::fmu_state::FmuStates;
+use crate::logging::{Logger, Status};
+use crate::model::{Model, Variables};
+use crate::state::{State, check_settable};
+
+/// Why a call did not succeed; the layer logs `message` prefixed with the function name.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Failure {
+    /// `Discard` or `Error`
+    pub status: Status,
+    pub message: String,
+}
+
+impl Failure {
+    pub fn error(message: impl Into<String>) -> Failure {
+        Failure {
+            status: Status::Error,
+            message: message.into(),
+        }
+    }
+    pub fn discard(message: impl Into<String>) -> Failure {
+        Failure {
+            status: Status::Discard,
+            message: message.into(),
+        }
+    }
+}
+
+pub type Answer<T = ()> = Result<T, Failure>;
+
+/// Communication points are compared with a relative tolerance: fmpy computes
+/// `tc = t0 + n·dt` and SSP masters accumulate `tc += h`, so the next `tc` differs from our
+/// `tc + h` by a few ULPs, and an exact comparison would reject correct masters.
+pub fn same_time(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0)
+}
+
+/// One FMU instance.
+pub struct Instance<M: Model> {
+    pub(crate) state: State,
+    pub(crate) vars: M::Vars,
+    /// built by `fmi2ExitInitializationMode` (or by a read in initialization mode)
+    pub(crate) model: Option<M>,
+    /// inputs/parameters changed since `model` was built in initialization mode
+    pub(crate) dirty: bool,
+    pub(crate) start_time: f64,
+    pub(crate) stop_time: Option<f64>,
+    /// the current communication point: the next `fmi2DoStep` must start here
+    pub(crate) time: f64,
+    pub(crate) last_successful_time: f64,
+    /// `(vr, index into TABLE)`, sorted by vr
+    index: Vec<(u32, usize)>,
+    resource_dir: Option<PathBuf>,
+    pub(crate) fmu_states: FmuStates,
+}
+
+impl<M: Model> Instance<M> {
+    /// A fresh instance in state `instantiated`, with every variable at its start value.
+    /// Fails if the declaration is inconsistent (which `export_fmu!` already rules out at
+    /// compile time).
+    pub fn new(resource_location: Option<&str>, log: &Logger) -> Result<Instance<M>, String> {
+        crate::check::check_model::<M>()?;
+        let mut index: Vec<(u32, usize)> = <M::Vars as Variables>::TABLE
+            .iter()
+            .enumerate()
+            .map(|(i, v)| (v.vr, i))
+            .collect();
+        index.sort_unstable();
+        let resource_dir = match resource_location.map(crate::uri::resource_dir) {
+            None => None,
+            Some(Ok(dir)) => dir,
+            // Not fatal: none of the models needs resources to run.
+            Some(Err(why)) => {
+                log.warning(|| format!("fmi2Instantiate: {why}; continuing without resources"));
+                None
+            }
+        };
+        log.event(|| match &resource_dir {
+            Some(dir) => format!("instantiated; resources in {}", dir.display()),
+            None => "instantiated; no resource location".to_string(),
+        });
+        Ok(Instance {
+            state: State::Instantiated,
+            vars: M::Vars::start(),
+            model: None,
+            dirty: true,
+            start_time: 0.0,
+            stop_time: None,
+            time: 0.0,
+            last_successful_time: 0.0,
+            index,
+            resource_dir,
+            fmu_states: FmuStates::default(),
+        })
+    }
+
+    pub fn state(&self) -> State {
+        self.state
+    }
+
+    pub fn vars(&self) -> &M::Vars {
+        &self.vars
+    }
+
+    /// The directory `fmuResourceLocation` named, if any.
+    pub fn resource_dir(&self) -> Option<&Path> {
+        self.resource_dir.as_deref()
+    }
+
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    fn variable(&self, vr: u32) -> Option<&'static Variable> {
+        let i = self.index.binary_search_by_key(&vr, |e| e.0).ok()?;
+        Some(&<M::Vars as Variables>::TABLE[self.index[i].1])
+    }
+
+    /// Why `vr` cannot be read or written as a `K`.
+    fn not_a<K: Kind>(&self, vr: u32) -> Failure {
+        match self.variable(vr) {
+            Some(v) => Failure::error(format!(
+                "value reference {vr} is `{}`, a {}, not a {}",
+                v.name,
+                type_name(&v.ty),
+                K::NAME
+            )),
+            None => Failure::error(format!("unknown value reference {vr}")),
+        }
+    }
+
+    pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Answer {
+        if !start.is_finite() {
+            return Err(Failure::error(format!("startTime = {start} is not finite")));
+        }
+        if let Some(stop) = stop
+            && !(stop.is_finite() && stop >= start)
+        {
+            return Err(Failure::error(format!(
+                "stopTime = {stop} must be finite and not before startTime = {start}"
+            )));
+        }
+        self.start_time = start;
+        self.stop_time = stop;
+        self.time = start;
+        self.last_successful_time = start;
+        Ok(())
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> Answer {
+        self.state = State::InitializationMode;
+        self.dirty = true;
+        Ok(())
+    }
+
+    /// Builds the model from the current values unless it is up to date.
+    fn build_model(&mut self) -> Answer {
+        if self.model.is_none() || self.dirty {
+            let model = M::initialize(&mut self.vars, self.start_time).map_err(|why| {
+                Failure::error(format!("the model rejected its initial values: {why}"))
+            })?;
+            self.model = Some(model);
+            self.dirty = false;
+        }
+        Ok(())
+    }
+
+    pub fn exit_initialization_mode(&mut self, log: &Logger) -> Answer {
+        self.build_model()?;
+        self.time = self.start_time;
+        self.last_successful_time = self.start_time;
+        self.state = State::StepComplete;
+        log.event(|| format!("initialized at t = {}", self.start_time));
+        Ok(())
+    }
+
+    pub fn terminate(&mut self, log: &Logger) -> Answer {
+        self.state = State::Terminated;
+        log.event(|| format!("terminated at t = {}", self.time));
+        Ok(())
+    }
+
+    /// Back to `instantiated` with every start value; FMU states stay valid.
+    pub fn reset(&mut self, log: &Logger) -> Answer {
+        self.vars = M::Vars::start();
+        self.model = None;
+        self.dirty = true;
+        self.start_time = 0.0;
+        self.stop_time = None;
+        self.time = 0.0;
+        self.last_successful_time = 0.0;
+        self.state = State::Instantiated;
+        log.event(|| "reset to the start values".to_string());
+        Ok(())
+    }
+
+    /// `fmi2Get{Real,Integer,Boolean}`: `out[i]` = value of `vrs[i]` (same length).
+    pub(crate) fn get<K: Kind>(&mut self, vrs: &[u32], out: &mut [K::C]) -> Answer {
+        if self.state == State::InitializationMode && !vrs.is_empty() {
+            // Outputs are only known once the model has seen the values set so far.
+            self.build_model()?;
+        }
+        for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
+            match K::get(&self.vars, *vr) {
+                Some(v) => *slot = v.to_c(),
+                None => return Err(self.not_a::<K>(*vr)),
+            }
+        }
+        Ok(())
+    }
+
+    /// `fmi2Set{Real,Integer,Boolean}`: all-or-nothing. Every value is checked (known VR,
+    /// type, settable now, finite, within min/max) before any is stored; tunable parameters
+    /// set at a communication point are offered to [`Model::tunables_changed`], and all
+    /// values of the call are restored if it refuses them.
+    pub(crate) fn set<K: Kind>(&mut self, vrs: &[u32], values: &[K::C], log: &Logger) -> Answer {
+        let mut tunables = false;
+        for (vr, c) in vrs.iter().zip(values) {
+            let Some(var) = self.variable(*vr).filter(|v| K::is(&v.ty)) else {
+                return Err(self.not_a::<K>(*vr));
+            };
+            check_settable(var, self.state).map_err(|why| {
+                Failure::error(format!(
+                    "`{}` (vr {vr}, {:?} {:?}) cannot be set in state {}: {why}",
+                    var.name,
+                    var.causality,
+                    var.variability,
+                    self.state.name()
+                ))
+            })?;
+            K::check_value(&var.ty, K::from_c(*c)).map_err(|why| {
+                Failure::error(format!(
+                    "value for `{}` (vr {vr}) rejected: {why}",
+                    var.name
+                ))
+            })?;
+            tunables |= var.causality == Causality::Parameter;
+        }
+        let backup = (self.state == State::StepComplete && tunables).then(|| self.vars.clone());
+        for (vr, c) in vrs.iter().zip(values) {
+            let stored = K::set(&mut self.vars, *vr, K::from_c(*c));
+            // the TABLE and the struct come from the same `variables!` lines
+            debug_assert!(stored, "TABLE lists vr {vr} but Vars does not store it");
+        }
+        match self.state {
+            State::Instantiated | State::InitializationMode => self.dirty = true,
+            _ => {}
+        }
+        if let Some(backup) = backup {
+            let verdict = match self.model.as_mut() {
+                Some(model) => model.tunables_changed(&self.vars),
+                None => Err("internal: no model at a communication point".to_string()),
+            };
+            if let Err(why) = verdict {
+                self.vars = backup;
+                return Err(Failure::error(format!(
+                    "the model refused the new tunable parameter values (previous values kept): {why}"
+                )));
+            }
+            log.event(|| format!("tunable parameters changed at t = {}", self.time));
+        }
+        Ok(())
+    }
+
+    /// `fmi2DoStep`: from `tc` (which must be the current time) to `tc + h`.
+    pub fn do_step(&mut self, tc: f64, h: f64) -> Answer {
+        if !(h > 0.0 && h.is_finite()) {
+            return Err(Failure::error(format!(
+                "communicationStepSize = {h}; it must be positive and finite"
+            )));
+        }
+        if !tc.is_finite() {
+            return Err(Failure::error(format!(
+                "currentCommunicationPoint = {tc} is not finite"
+            )));
+        }
+        if !same_time(tc, self.time) {
+            return Err(Failure::error(format!(
+                "currentCommunicationPoint = {tc}, but the FMU is at t = {} (the end of the previous step, or startTime)",
+                self.time
+            )));
+        }
+        // Time comes from tc, never from summing h, so rounding cannot accumulate.
+        let end = tc + h;
+        if let Some(stop) = self.stop_time
+            && end > stop
+            && !same_time(end, stop)
+        {
+            return Err(Failure::error(format!(
+                "the step from t = {tc} to {end} passes stopTime = {stop}"
+            )));
+        }
+        let Some(model) = self.model.as_mut() else {
+            return Err(Failure::error("internal: no model in state stepComplete"));
+        };
+        model.do_step(&mut self.vars, tc, h).map_err(|why| {
+            Failure::error(format!(
+                "the model failed in the step from t = {tc} to {end}: {why}"
+            ))
+        })?;
+        self.time = end;
+        self.last_successful_time = end;
+        Ok(())
+    }
+
+    /// `fmi2GetRealStatus`.
+    pub fn real_status(&self, kind: StatusKind) -> Answer<f64> {
+        match kind {
+            StatusKind::LastSuccessfulTime => Ok(self.last_successful_time),
+            other => Err(other.not_provided("fmi2Real")),
+        }
+    }
+
+    /// `fmi2GetBooleanStatus`: the FMU never asks to end the simulation.
+    pub fn boolean_status(&self, kind: StatusKind) -> Answer<bool> {
+        match kind {
+            StatusKind::Terminated => Ok(false),
+            other => Err(other.not_provided("fmi2Boolean")),
+        }
+    }
+}
+
+/// `fmi2StatusKind`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StatusKind {
+    DoStepStatus,
+    PendingStatus,
+    LastSuccessfulTime,
+    Terminated,
+}
+
+impl StatusKind {
+    pub fn from_c(kind: i32) -> Answer<StatusKind> {
+        Ok(match kind {
+            0 => StatusKind::DoStepStatus,
+            1 => StatusKind::PendingStatus,
+            2 => StatusKind::LastSuccessfulTime,
+            3 => StatusKind::Terminated,
+            _ => return Err(Failure::error(format!("unknown fmi2StatusKind {kind}"))),
+        })
+    }
+
+    /// Spec 4.2.3: a status the FMU cannot provide is answered with fmi2Discard. No step is
+    /// ever pending here, so DoStepStatus and PendingStatus have nothing to report.
+    pub fn not_provided(self, ty: &str) -> Failure {
+        Failure::discard(format!(
+            "{self:?} is not available as {ty} status: fmi2DoStep is synchronous, so there is never a pending step"
+        ))
+    }
+}
+
+fn type_name(ty: &VarType) -> &'static str {
+    match ty {
+        VarType::Real { .. } => "Real",
+        VarType::Integer { .. } => "Integer",
+        VarType::Boolean { .. } => "Boolean",
+    }
+}
+
+/// A base type as the C API passes it (`C`) and as the variables struct holds it.
+pub(crate) trait Kind: Copy {
+    type C: Copy;
+    const NAME: &'static str;
+    fn from_c(c: Self::C) -> Self;
+    fn to_c(self) -> Self::C;
+    fn is(ty: &VarType) -> bool;
+    fn get<V: Variables>(vars: &V, vr: u32) -> Option<Self>;
+    fn set<V: Variables>(vars: &mut V, vr: u32, value: Self) -> bool;
+    /// Whether the value may be stored in a variable of this type.
+    fn check_value(ty: &VarType, value: Self) -> Result<(), String>;
+}
+
+impl Kind for f64 {
+    type C = f64;
+    const NAME: &'static str = "Real";
+    fn from_c(c: f64) -> f64 {
+        c
+    }
+    fn to_c(self) -> f64 {
+        self
+    }
+    fn is(ty: &VarType) -> bool {
+        matches!(ty, VarType::Real { .. })
+    }
+    fn get<V: Variables>(vars: &V, vr: u32) -> Option<f64> {
+        vars.get_real(vr)
+    }
+    fn set<V: Variables>(vars: &mut V, vr: u32, value: f64) -> bool {
+        vars.set_real(vr, value)
+    }
+    fn check_value(ty: &VarType, value: f64) -> Result<(), String> {
+        if !value.is_finite() {
+            return Err(format!("{value} is not a finite number"));
+        }
+        if let VarType::Real { min, max, .. } = ty {
+            if let Some(min) = min
+                && value < *min
+            {
+                return Err(format!("{value} is below min = {min}"));
+            }
+            if let Some(max) = max
+                && value > *max
+            {
+                return Err(format!("{value} is above max = {max}"));
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Kind for i32 {
+    type C = i32;
+    const NAME: &'static str = "Integer";
+    fn from_c(c: i32) -> i32 {
+        c
+    }
+    fn to_c(self) -> i32 {
+        self
+    }
+    fn is(ty: &VarType) -> bool {
+        matches!(ty, VarType::Integer { .. })
+    }
+    fn get<V: Variables>(vars: &V, vr: u32) -> Option<i32> {
+        vars.get_integer(vr)
+    }
+    fn set<V: Variables>(vars: &mut V, vr: u32, value: i32) -> bool {
+        vars.set_integer(vr, value)
+    }
+    fn check_value(ty: &VarType, value: i32) -> Result<(), String> {
+        if let VarType::Integer { min, max, .. } = ty {
+            if let Some(min) = min
+                && value < *min
+            {
+                return Err(format!("{value} is below min = {min}"));
+            }
+            if let Some(max) = max
+                && value > *max
+            {
+                return Err(format!("{value} is above max = {max}"));
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Kind for bool {
+    /// `fmi2Boolean` is a C `int`; any non-zero value is true.
+    type C = i32;
+    const NAME: &'static str = "Boolean";
+    fn from_c(c: i32) -> bool {
+        c != 0
+    }
+    fn to_c(self) -> i32 {
+        self as i32
+    }
+    fn is(ty: &VarType) -> bool {
+        matches!(ty, VarType::Boolean { .. })
+    }
+    fn get<V: Variables>(vars: &V, vr: u32) -> Option<bool> {
+        vars.get_boolean(vr)
+    }
+    fn set<V: Variables>(vars: &mut V, vr: u32, value: bool) -> bool {
+        vars.set_boolean(vr, value)
+    }
+    fn check_value(_: &VarType, _: bool) -> Result<(), String> {
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::same_time;
+
+    #[test]
+    fn time_tolerance_accepts_rounding_and_rejects_skips() {
+        // fmpy: t0 + n*dt versus our accumulated tc + h
+        let dt = 0.1;
+        let mut t = 0.0;
+        for n in 1..=1000 {
+            t += dt;
+            assert!(same_time(t, n as f64 * dt), "n = {n}");
+        }
+        assert!(!same_time(1.0, 1.0 + 1e-6));
+        assert!(!same_time(0.0, 1e-8));
+        assert!(same_time(1e6, 1e6 + 1e-4));
+    }
+}

@@ -1,0 +1,304 @@
+//! Messages to the master's logger callback, filtered by `loggingOn` and the categories the
+//! master enabled with `fmi2SetDebugLogging`.
+//!
+//! Rules kept here: the format is always `"%s"` with the text as its one argument (so a `%`
+//! in a message cannot be misread); the category is always one the declaration lists; the
+//! master's `componentEnvironment` is passed back unchanged; a NULL logger is never called;
+//! Error and Fatal messages are sent whatever the filter says. Nothing is formatted unless it
+//! will be sent, so logging costs nothing on the happy path.
+
+use std::ffi::{CStr, CString, c_void};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use crate::abi::{fmi2CallbackFunctions, fmi2CallbackLogger, fmi2Status};
+use crate::check::category_index;
+
+/// The categories the layer logs in. Declare them all in `ModelDecl::log_categories`
+/// (simplest: `log_categories: fmi2::STANDARD_LOG_CATEGORIES`); `export_fmu!` checks that.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LogCategory {
+    /// life-cycle events: instantiation, initialization, reset, FMU-state restore
+    Events,
+    StatusWarning,
+    /// an unsupported status kind was asked for
+    StatusDiscard,
+    StatusError,
+    StatusFatal,
+    /// enabling it enables every category
+    All,
+}
+
+impl LogCategory {
+    pub const ALL: [LogCategory; 6] = [
+        LogCategory::Events,
+        LogCategory::StatusWarning,
+        LogCategory::StatusDiscard,
+        LogCategory::StatusError,
+        LogCategory::StatusFatal,
+        LogCategory::All,
+    ];
+
+    pub const fn name(self) -> &'static str {
+        match self {
+            LogCategory::Events => "logEvents",
+            LogCategory::StatusWarning => "logStatusWarning",
+            LogCategory::StatusDiscard => "logStatusDiscard",
+            LogCategory::StatusError => "logStatusError",
+            LogCategory::StatusFatal => "logStatusFatal",
+            LogCategory::All => "logAll",
+        }
+    }
+
+    const fn c_name(self) -> &'static CStr {
+        match self {
+            LogCategory::Events => c"logEvents",
+            LogCategory::StatusWarning => c"logStatusWarning",
+            LogCategory::StatusDiscard => c"logStatusDiscard",
+            LogCategory::StatusError => c"logStatusError",
+            LogCategory::StatusFatal => c"logStatusFatal",
+            LogCategory::All => c"logAll",
+        }
+    }
+}
+
+/// `(name, description)` of the layer's categories, in the form `ModelDecl` wants. The names
+/// are those suggested by the FMI 2.0 spec (2.2.4).
+pub const STANDARD_LOG_CATEGORIES: &[(&str, &str)] = &[
+    (
+        "logEvents",
+        "Life-cycle events: instantiation, initialization, reset, FMU-state restore",
+    ),
+    (
+        "logStatusWarning",
+        "Messages of calls that return fmi2Warning",
+    ),
+    (
+        "logStatusDiscard",
+        "Messages of calls that return fmi2Discard",
+    ),
+    (
+        "logStatusError",
+        "Messages of calls that return fmi2Error (always logged)",
+    ),
+    (
+        "logStatusFatal",
+        "Messages of calls that return fmi2Fatal (always logged)",
+    ),
+    ("logAll", "All messages"),
+];
+
+/// Statuses the layer reports; the numbers are `fmi2Status`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Status {
+    Ok = 0,
+    Warning = 1,
+    Discard = 2,
+    Error = 3,
+    Fatal = 4,
+}
+
+impl Status {
+    pub const fn code(self) -> fmi2Status {
+        self as fmi2Status
+    }
+}
+
+/// The master's `componentEnvironment`: an opaque value we only hand back to its logger.
+#[derive(Clone, Copy, Debug)]
+struct Env(*mut c_void);
+// SAFETY: the pointer is never dereferenced by the FMU, only passed back to the master's own
+// callback, so moving or sharing it between threads cannot create a data race on our side.
+unsafe impl Send for Env {}
+// SAFETY: as above; `&Env` allows nothing but copying the address.
+unsafe impl Sync for Env {}
+
+/// One instance's logger: a copy of the callback and environment, the instance name, and
+/// which declared categories are on.
+#[derive(Debug)]
+pub struct Logger {
+    callback: fmi2CallbackLogger,
+    env: Env,
+    instance_name: CString,
+    /// the declaration's categories; bit `i` of `enabled` is `categories[i]`
+    categories: &'static [(&'static str, &'static str)],
+    enabled: AtomicU64,
+    /// bit of each [`LogCategory`] in `enabled` (0 when undeclared, which `check` forbids)
+    bits: [u64; 6],
+}
+
+impl Logger {
+    /// `functions` is the master's struct, already copied; `None` means no callbacks at all.
+    pub fn new(
+        functions: Option<fmi2CallbackFunctions>,
+        instance_name: CString,
+        categories: &'static [(&'static str, &'static str)],
+        logging_on: bool,
+    ) -> Logger {
+        let mut bits = [0u64; 6];
+        for (k, cat) in LogCategory::ALL.iter().enumerate() {
+            if let Some(i) = category_index(categories, cat.name())
+                && i < 64
+            {
+                bits[k] = 1 << i;
+            }
+        }
+        let logger = Logger {
+            callback: functions.and_then(|f| f.logger),
+            env: Env(functions.map_or(std::ptr::null_mut(), |f| f.componentEnvironment)),
+            instance_name,
+            categories,
+            enabled: AtomicU64::new(0),
+            bits,
+        };
+        logger.set_all(logging_on);
+        logger
+    }
+
+    pub fn instance_name(&self) -> &CStr {
+        &self.instance_name
+    }
+
+    fn all_bits(&self) -> u64 {
+        match self.categories.len() {
+            0 => 0,
+            n if n >= 64 => u64::MAX,
+            n => (1u64 << n) - 1,
+        }
+    }
+
+    /// `loggingOn` of Instantiate, or SetDebugLogging with no categories: all on or all off.
+    pub fn set_all(&self, on: bool) {
+        let bits = if on { self.all_bits() } else { 0 };
+        self.enabled.store(bits, Ordering::Relaxed);
+    }
+
+    /// `fmi2SetDebugLogging(loggingOn, n > 0, names)`: with `on`, exactly the named categories
+    /// are enabled; with `!on` the named ones are disabled. Unknown names change nothing and
+    /// are reported.
+    pub fn set_categories<'a>(
+        &self,
+        on: bool,
+        names: impl Iterator<Item = &'a [u8]> + Clone,
+    ) -> Result<(), String> {
+        let mut mask = 0u64;
+        for name in names {
+            let found = self
+                .categories
+                .iter()
+                .position(|(declared, _)| declared.as_bytes() == name);
+            match found {
+                Some(i) if i < 64 => mask |= 1 << i,
+                _ => {
+                    let declared: Vec<&str> = self.categories.iter().map(|c| c.0).collect();
+                    return Err(format!(
+                        "unknown log category \"{}\"; the FMU declares {}",
+                        String::from_utf8_lossy(name),
+                        declared.join(", ")
+                    ));
+                }
+            }
+        }
+        if on {
+            self.enabled.store(mask, Ordering::Relaxed);
+        } else {
+            self.enabled.fetch_and(!mask, Ordering::Relaxed);
+        }
+        Ok(())
+    }
+
+    /// Whether a message of this category would be sent now.
+    pub fn enabled(&self, category: LogCategory) -> bool {
+        if self.callback.is_none() {
+            return false;
+        }
+        let enabled = self.enabled.load(Ordering::Relaxed);
+        enabled & (self.bits[category as usize] | self.bits[LogCategory::All as usize]) != 0
+    }
+
+    /// Sends `text` if its status/category passes the filter.
+    pub fn log(&self, status: Status, category: LogCategory, text: &str) {
+        let always = matches!(status, Status::Error | Status::Fatal);
+        if always || self.enabled(category) {
+            self.send(status, category, text);
+        }
+    }
+
+    /// Like [`Logger::log`], but formats only if the message will be sent.
+    pub fn log_with(&self, status: Status, category: LogCategory, text: impl FnOnce() -> String) {
+        let always = matches!(status, Status::Error | Status::Fatal);
+        if always || self.enabled(category) {
+            self.send(status, category, &text());
+        }
+    }
+
+    pub fn error(&self, text: &str) {
+        self.log(Status::Error, LogCategory::StatusError, text);
+    }
+
+    pub fn fatal(&self, text: &str) {
+        self.log(Status::Fatal, LogCategory::StatusFatal, text);
+    }
+
+    pub fn event(&self, text: impl FnOnce() -> String) {
+        self.log_with(Status::Ok, LogCategory::Events, text);
+    }
+
+    pub fn warning(&self, text: impl FnOnce() -> String) {
+        self.log_with(Status::Warning, LogCategory::StatusWarning, text);
+    }
+
+    fn send(&self, status: Status, category: LogCategory, text: &str) {
+        let Some(callback) = self.callback else {
+            return;
+        };
+        // A C string cannot hold NUL; replace any instead of dropping the message.
+        let mut bytes: Vec<u8> = text
+            .bytes()
+            .map(|b| if b == 0 { b'?' } else { b })
+            .collect();
+        bytes.push(0);
+        let message = CString::from_vec_with_nul(bytes).unwrap_or_default();
+        // SAFETY: `callback` is the master's logger, non-NULL, and valid for the instance's
+        // lifetime (spec 2.1.5). Every pointer argument is a NUL-terminated string that lives
+        // until the call returns; the format "%s" consumes exactly the one vararg passed.
+        unsafe {
+            callback(
+                self.env.0,
+                self.instance_name.as_ptr(),
+                status.code(),
+                category.c_name().as_ptr(),
+                c"%s".as_ptr(),
+                message.as_ptr(),
+            );
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn filter_follows_logging_on_and_categories() {
+        let l = Logger::new(None, c"x".into(), STANDARD_LOG_CATEGORIES, true);
+        // no callback: nothing is ever "enabled", and sending is a no-op
+        assert!(!l.enabled(LogCategory::Events));
+        l.error("no logger: must not crash");
+    }
+
+    #[test]
+    fn unknown_category_is_reported() {
+        let l = Logger::new(None, c"x".into(), STANDARD_LOG_CATEGORIES, false);
+        let err = l
+            .set_categories(true, [b"logNope".as_slice()].into_iter())
+            .unwrap_err();
+        assert!(
+            err.contains("logNope") && err.contains("logEvents"),
+            "{err}"
+        );
+        assert!(
+            l.set_categories(true, [b"logEvents".as_slice()].into_iter())
+                .is_ok()
+        );
+    }
+}

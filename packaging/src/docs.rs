@@ -1,0 +1,126 @@
+//! documentation/index.html, generated from the declaration so it cannot drift from the XML.
+
+use std::fmt::Write as _;
+
+use fmi2::decl::{ModelDecl, VarType, Variable};
+use model_description::rules::{causality_name, type_name, variability_name};
+
+/// The page: what the model is, its variables, its default experiment and its assumptions
+/// (`assumptions`: paragraphs separated by blank lines, plain text).
+pub fn index_html(decl: &ModelDecl, guid: &str, assumptions: &str) -> String {
+    let mut h = String::new();
+    let title = escape(decl.model_name);
+    let _ = write!(
+        h,
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
+         <title>{title}</title>\n<style>\
+         table{{border-collapse:collapse}}th,td{{border:1px solid #999;padding:2px 6px;\
+         text-align:left}}</style>\n</head>\n<body>\n<h1>{title}</h1>\n"
+    );
+    let _ = writeln!(h, "<p>{}</p>", escape(decl.description));
+    let _ = writeln!(
+        h,
+        "<p>FMI 2.0 Co-Simulation FMU <code>{}</code>, version {}, GUID <code>{}</code>.</p>",
+        escape(decl.model_identifier),
+        escape(decl.version),
+        escape(guid)
+    );
+    h.push_str(&variables_table(decl.variables));
+    h.push_str(&default_experiment(decl));
+    h.push_str("<h2>Assumptions</h2>\n");
+    h.push_str(&paragraphs(assumptions));
+    h.push_str("</body>\n</html>\n");
+    h
+}
+
+fn variables_table(vars: &[Variable]) -> String {
+    let mut t = String::from(
+        "<h2>Variables</h2>\n<table>\n<tr><th>Name</th><th>Causality</th><th>Variability</th>\
+         <th>Type</th><th>Unit</th><th>Start</th><th>Description</th></tr>\n",
+    );
+    for v in vars {
+        let _ = writeln!(
+            t,
+            "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>\
+             <td>{}</td><td>{}</td></tr>",
+            escape(v.name),
+            causality_name(v.causality),
+            variability_name(v.variability),
+            type_name(&v.ty),
+            escape(unit(&v.ty)),
+            start(&v.ty),
+            escape(v.description)
+        );
+    }
+    t.push_str("</table>\n");
+    t
+}
+
+fn unit(ty: &VarType) -> &str {
+    match ty {
+        VarType::Real { unit: Some(u), .. } => u,
+        _ => "",
+    }
+}
+
+fn start(ty: &VarType) -> String {
+    match *ty {
+        VarType::Real { start: Some(x), .. } => format!("{x:?}"),
+        VarType::Integer { start: Some(n), .. } => n.to_string(),
+        VarType::Boolean { start: Some(b) } => b.to_string(),
+        _ => String::new(),
+    }
+}
+
+fn default_experiment(decl: &ModelDecl) -> String {
+    let e = &decl.default_experiment;
+    format!(
+        "<h2>Default experiment</h2>\n<p>From {:?} s to {:?} s, communication step {:?} s.</p>\n",
+        e.start_time, e.stop_time, e.step_size
+    )
+}
+
+fn paragraphs(text: &str) -> String {
+    text.split("\n\n")
+        .map(str::trim)
+        .filter(|p| !p.is_empty())
+        .map(|p| format!("<p>{}</p>\n", escape(p)))
+        .collect()
+}
+
+fn escape(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            _ => out.push(c),
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use model_description::sample::FINGER_LIKE;
+
+    #[test]
+    fn page_lists_every_variable_and_the_assumptions() {
+        let html = index_html(&FINGER_LIKE, "{g}", "First <one>.\n\nSecond & last.");
+        for v in FINGER_LIKE.variables {
+            assert!(
+                html.contains(&format!("<code>{}</code>", v.name)),
+                "{}",
+                v.name
+            );
+        }
+        assert!(html.contains("<td>degC</td><td>20.0</td>"));
+        assert!(html.contains(
+            "<h2>Assumptions</h2>\n<p>First &lt;one&gt;.</p>\n<p>Second &amp; last.</p>"
+        ));
+        assert!(html.contains(FINGER_LIKE.description));
+    }
+}

@@ -1,0 +1,149 @@
+//! Writes one `.fmu`: modelDescription.xml, binaries/linux64/<modelIdentifier>.so and
+//! documentation/index.html, deflated, with Unix modes and reproducible timestamps.
+
+use std::fs::File;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+
+use fmi2::decl::{ModelDecl, guid_str};
+use model_description::{Generation, model_description_xml};
+use zip::write::SimpleFileOptions;
+use zip::{CompressionMethod, DateTime, ZipWriter};
+
+use crate::binary::read_verified_library;
+use crate::docs::index_html;
+use crate::error::Error;
+
+/// One file inside the archive.
+struct Entry {
+    path: String,
+    bytes: Vec<u8>,
+    mode: u32,
+}
+
+/// Packages `decl` with the library at `so_path` into `out`; the generation time comes from
+/// `SOURCE_DATE_EPOCH` or the clock (see [`Generation::from_env`]). `doc_extra` is the
+/// "Assumptions" text of the documentation page.
+pub fn write_fmu(
+    decl: &ModelDecl,
+    guid: &[u8; 39],
+    so_path: &Path,
+    doc_extra: &str,
+    out: &Path,
+) -> Result<(), Error> {
+    write_fmu_at(
+        decl,
+        guid,
+        so_path,
+        doc_extra,
+        out,
+        &Generation::from_env()?,
+    )
+}
+
+/// [`write_fmu`] with an explicit generation tool and time.
+pub fn write_fmu_at(
+    decl: &ModelDecl,
+    guid: &[u8; 39],
+    so_path: &Path,
+    doc_extra: &str,
+    out: &Path,
+    generation: &Generation,
+) -> Result<(), Error> {
+    let guid = verified_guid(decl, guid)?;
+    let xml = model_description_xml(decl, guid, generation)?;
+    let library = read_verified_library(so_path, decl.model_identifier, guid)?;
+    let entries = [
+        Entry {
+            path: "modelDescription.xml".into(),
+            bytes: xml.into_bytes(),
+            mode: 0o644,
+        },
+        Entry {
+            path: library_path(decl),
+            bytes: library,
+            mode: 0o755,
+        },
+        Entry {
+            path: "documentation/index.html".into(),
+            bytes: index_html(decl, guid, doc_extra).into_bytes(),
+            mode: 0o644,
+        },
+    ];
+    write_zip_atomically(out, &entries, zip_time(generation))
+}
+
+/// Where FMI 2.0 masters look for the Linux x86_64 binary: no `lib` prefix, the stem is the
+/// modelIdentifier (spec 2.3).
+pub fn library_path(decl: &ModelDecl) -> String {
+    format!("binaries/linux64/{}.so", decl.model_identifier)
+}
+
+/// The GUID as text, after checking it is the one the declaration hashes to: the table could
+/// otherwise pair a model's DECL with another model's GUID.
+fn verified_guid<'g>(decl: &ModelDecl, guid: &'g [u8; 39]) -> Result<&'g str, Error> {
+    let expected = fmi2::decl::guid(decl);
+    if *guid != expected {
+        return Err(Error::GuidMismatch {
+            model: decl.model_identifier.to_string(),
+            given: guid_str(guid).to_string(),
+            expected: guid_str(&expected).to_string(),
+        });
+    }
+    Ok(guid_str(guid))
+}
+
+/// Zip (DOS) times cover 1980..=2107; outside that the format's own minimum is used.
+fn zip_time(generation: &Generation) -> DateTime {
+    let t = generation.date_time;
+    DateTime::from_date_and_time(t.year, t.month, t.day, t.hour, t.minute, t.second)
+        .unwrap_or_default()
+}
+
+/// Writes next to `out` and renames, so a failure never leaves a truncated `.fmu` that a
+/// later test run would pick up.
+fn write_zip_atomically(out: &Path, entries: &[Entry], time: DateTime) -> Result<(), Error> {
+    let partial = partial_path(out);
+    let result = write_zip(&partial, entries, time).and_then(|()| {
+        std::fs::rename(&partial, out).map_err(Error::io(format!(
+            "renaming {} to {}",
+            partial.display(),
+            out.display()
+        )))
+    });
+    if result.is_err() {
+        // Best effort: the error that matters is the one we return.
+        let _ = std::fs::remove_file(&partial);
+    }
+    result
+}
+
+fn partial_path(out: &Path) -> PathBuf {
+    let mut name = out.file_name().unwrap_or_default().to_os_string();
+    name.push(".partial");
+    out.with_file_name(name)
+}
+
+fn write_zip(path: &Path, entries: &[Entry], time: DateTime) -> Result<(), Error> {
+    let zip_err = |source| Error::Zip {
+        path: path.to_path_buf(),
+        source,
+    };
+    let file = File::create(path).map_err(Error::io(format!("creating {}", path.display())))?;
+    let mut zip = ZipWriter::new(file);
+    for e in entries {
+        let options = SimpleFileOptions::default()
+            .compression_method(CompressionMethod::Deflated)
+            .last_modified_time(time)
+            .unix_permissions(e.mode);
+        zip.start_file(e.path.as_str(), options).map_err(zip_err)?;
+        zip.write_all(&e.bytes).map_err(Error::io(format!(
+            "writing {} into {}",
+            e.path,
+            path.display()
+        )))?;
+    }
+    let file = zip.finish().map_err(zip_err)?;
+    file.sync_all()
+        .map_err(Error::io(format!("flushing {}", path.display())))
+}

@@ -1,0 +1,12 @@
+//! Packs the project's FMUs: builds each FMU crate, checks its library against the
+//! declaration and writes `dist/<modelIdentifier>.fmu`. `main.rs` only orchestrates.
+
+pub mod binary;
+pub mod cargo;
+pub mod docs;
+pub mod error;
+pub mod fmu;
+pub mod fmus;
+mod stand_in;
+
+pub use error::Error;

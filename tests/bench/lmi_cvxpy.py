@@ -1,0 +1,133 @@
+#!/usr/bin/env python3
+"""cvxpy (Clarabel backend) solves of the same LMI problems as `cargo bench -p sma-tune`.
+
+Reads the problem data and the Rust results from <target>/tmp/sma-tune-bench.json (written by
+the Rust bench), builds the same factor-form LQR LMIs (paper eqs. 15-17, lmi-tuning note §3.1)
+in original units, solves with Clarabel at the same tolerance (1e-10), verifies like the Rust
+side (eigenvalues + one Lyapunov solve per vertex), and prints times side by side with the
+maximum relative gain difference.
+
+Timing per run = problem construction + cvxpy canonicalisation + solve + verification, the
+same scope as the Rust figure (set-up + solve + verification). Median over the same number of
+runs. Usage: .venv/bin/python tests/bench/lmi_cvxpy.py [path/to/sma-tune-bench.json]
+"""
+import glob
+import json
+import os
+import sys
+import time
+
+import cvxpy as cp
+import numpy as np
+import scipy.linalg as sl
+
+TOL = 1e-10
+
+
+def find_json():
+    if len(sys.argv) > 1:
+        return sys.argv[1]
+    root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    cands = []
+    if os.environ.get("CARGO_TARGET_DIR"):
+        cands.append(os.path.join(os.environ["CARGO_TARGET_DIR"], "tmp", "sma-tune-bench.json"))
+    cands += glob.glob(os.path.join(root, "target*", "tmp", "sma-tune-bench.json"))
+    cands = [c for c in cands if os.path.exists(c)]
+    if not cands:
+        sys.exit("no sma-tune-bench.json found; run `cargo bench -p sma-tune` first")
+    return max(cands, key=os.path.getmtime)
+
+
+def psd_factor(m):
+    try:
+        return np.linalg.cholesky(m)
+    except np.linalg.LinAlgError:
+        w, v = np.linalg.eigh(m)
+        return v @ np.diag(np.sqrt(np.clip(w, 0, None)))
+
+
+def solve_case(case):
+    """Build, solve and verify one case; returns (K, bound, solve_time_s, status)."""
+    verts = [(np.array(v["A"]), np.array(v["B"])) for v in case["vertices"]]
+    Q, R = np.array(case["Q"]), np.array(case["R"])
+    n, m = verts[0][1].shape
+    Qh, Rh = psd_factor(Q), psd_factor(R)
+    P = cp.Variable((n, n), symmetric=True)
+    Y = cp.Variable((m, n))
+    cons = [P >> 1e-9 * np.eye(n)]
+    for A, B in verts:
+        top = A @ P + P @ A.T + B @ Y + Y.T @ B.T
+        M = cp.bmat([
+            [top, P @ Qh, Y.T @ Rh],
+            [Qh.T @ P, -np.eye(n), np.zeros((n, m))],
+            [Rh.T @ Y, np.zeros((m, n)), -np.eye(m)],
+        ])
+        cons.append(0.5 * (M + M.T) << 0)
+    if case["objective"] == "min_gamma":
+        x0 = np.array(case["x0"]).reshape(n, 1)
+        g = cp.Variable((1, 1))
+        blk = cp.bmat([[g, x0.T], [x0, P]])
+        cons.append(0.5 * (blk + blk.T) >> 0)
+        obj = cp.Minimize(g[0, 0])
+    else:
+        W = np.array(case["W"])
+        X = cp.Variable((n, n), symmetric=True)
+        blk = cp.bmat([[X, np.eye(n)], [np.eye(n), P]])
+        cons.append(0.5 * (blk + blk.T) >> 0)
+        obj = cp.Minimize(cp.trace(W @ X))
+    prob = cp.Problem(obj, cons)
+    prob.solve(solver=cp.CLARABEL, tol_gap_abs=TOL, tol_gap_rel=TOL, tol_feas=TOL)
+    if prob.status != cp.OPTIMAL:
+        return None, None, prob.solver_stats.solve_time, prob.status
+    K = -Y.value @ np.linalg.inv(P.value)
+    bound = prob.value
+    # Verification, as on the Rust side.
+    for A, B in verts:
+        Acl = A - B @ K
+        if np.max(np.linalg.eigvals(Acl).real) >= 0:
+            return K, bound, prob.solver_stats.solve_time, "unstable vertex"
+        Pk = sl.solve_continuous_lyapunov(Acl.T, -(Q + K.T @ R @ K))
+        cost = (x0.T @ Pk @ x0)[0, 0] if case["objective"] == "min_gamma" else np.trace(W @ Pk)
+        if cost > bound * (1 + 1e-6):
+            return K, bound, prob.solver_stats.solve_time, "cost above bound"
+    return K, bound, prob.solver_stats.solve_time, prob.status
+
+
+def main():
+    path = find_json()
+    data = json.load(open(path))
+    runs = data["runs"]
+    print(f"data: {path}")
+    print(f"cvxpy {cp.__version__}, Clarabel backend, tol {TOL:g}, median of {runs} runs; "
+          f"Rust side: OPENBLAS_NUM_THREADS={data['openblas_threads']}")
+    hdr = (f"{'case':<14} {'vert':>4} {'Rust ms':>9} {'cvxpy ms':>9} {'(solver)':>9} "
+           f"{'speed-up':>8} {'max rel dK':>11} {'bound Rust':>14} {'bound cvxpy':>14} status")
+    print(hdr)
+    worst = 0.0
+    for case in data["cases"]:
+        times, solver_times = [], []
+        K = bound = status = None
+        for i in range(runs + 1):
+            t0 = time.perf_counter()
+            K, bound, st, status = solve_case(case)
+            dt = time.perf_counter() - t0
+            if i > 0:  # first run warms cvxpy's caches
+                times.append(dt)
+                solver_times.append(st)
+        rust = case["rust"]
+        med = float(np.median(times)) * 1e3
+        med_solver = float(np.median(solver_times)) * 1e3
+        if K is None:
+            dk = float("nan")
+        else:
+            Kr = np.array(rust["K"])
+            dk = float(np.max(np.abs(K - Kr) / np.abs(Kr)))
+            worst = max(worst, dk)
+        print(f"{case['name']:<14} {len(case['vertices']):>4} {rust['median_ms']:>9.3f} {med:>9.2f} "
+              f"{med_solver:>9.2f} {med / rust['median_ms']:>7.1f}x {dk:>11.2e} "
+              f"{rust['bound']:>14.7e} {bound if bound is not None else float('nan'):>14.7e} {status}")
+    print(f"max relative gain difference Rust vs cvxpy over all cases: {worst:.2e}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# One run of the LMI benchmark: Rust (cargo bench) then cvxpy on the same problem data.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+export OPENBLAS_NUM_THREADS=1
+export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$PWD/target}"
+cargo bench -p sma-tune --bench solve_times
+.venv/bin/python tests/bench/lmi_cvxpy.py "$CARGO_TARGET_DIR/tmp/sma-tune-bench.json"
