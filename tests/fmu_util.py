@@ -22,7 +22,7 @@ def fmu_files(directory):
 
 def build_dist():
     """Runs the packaging binary, which rebuilds stale FMU libraries and rewrites dist/."""
-    subprocess.run(["cargo", "run", "--release", "-p", "packaging"], cwd=REPO, check=True)
+    subprocess.run(["cargo", "run", "--release", "-p", "packaging", "--", "--no-demo"], cwd=REPO, check=True)
 
 
 def extract(fmu, destination):

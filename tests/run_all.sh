@@ -6,9 +6,6 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 SYSTEM_PACKAGES=(libopenblas-dev libtbb12 binutils)
-VENV=.venv
-REQUIREMENTS=tests/requirements.txt
-STAMP=$VENV/.requirements.sha256
 
 # Prints a step's name, runs it, prints how long it took.
 step() {
@@ -38,36 +35,10 @@ install_system_packages() {
   apt-get install -y -qq "${need[@]}" >/dev/null
 }
 
-# libcosimpy ships cp311 wheels only, so prefer Python 3.11.
-pick_python() {
-  command -v python3.11 || command -v python3
-}
-
-# The stamp records the requirements and the interpreter the venv was built from.
-requirements_stamp() {
-  { sha256sum "$REQUIREMENTS"; "$VENV/bin/python" --version; } | sha256sum | cut -d' ' -f1
-}
-
-ensure_venv() {
-  if ! "$VENV/bin/python" -c 'import sys' >/dev/null 2>&1; then
-    local python
-    python=$(pick_python)
-    if ! "$python" -c 'import ensurepip, venv' >/dev/null 2>&1 && [[ $(id -u) -eq 0 ]]; then
-      apt-get update -qq && apt-get install -y -qq python3-venv >/dev/null
-    fi
-    rm -rf "$VENV"
-    "$python" -m venv "$VENV"
-  fi
-  if [[ ! -f $STAMP || $(cat "$STAMP") != "$(requirements_stamp)" ]]; then
-    "$VENV/bin/python" -m pip install -q --disable-pip-version-check -r "$REQUIREMENTS"
-    requirements_stamp >"$STAMP"
-  fi
-}
-
 # pytest exits 5 when it collected no test: that is a failure here, not a pass.
 run_pytest() {
   local rc=0
-  "$VENV/bin/python" -m pytest tests -q -p no:cacheprovider || rc=$?
+  .venv/bin/python -m pytest tests -q -p no:cacheprovider || rc=$?
   if ((rc == 5)); then
     echo "error: pytest collected no tests" >&2
   fi
@@ -75,7 +46,7 @@ run_pytest() {
 }
 
 step install_system_packages
-step ensure_venv
+step bash tests/ensure_venv.sh
 step cargo fmt --all -- --check
 step cargo clippy --workspace --all-targets -- -D warnings
 step cargo test --workspace --release

@@ -1,14 +1,10 @@
 //! THE FMU TABLE: every FMU `cargo run --release -p packaging` builds, in one place.
 //!
-//! To ship the real models (once `sma_models` has them):
-//! 1. add `sma-models.workspace = true` under `[dependencies]` in packaging/Cargo.toml;
-//! 2. in [`fmus`], replace each `stand_in::…()` line by the model's statics, as the comment
-//!    beside it shows;
-//! 3. delete src/stand_in.rs and its `mod` line in lib.rs.
+//! A new FMU is one more entry here: its cdylib package, its declaration and GUID from
+//! `sma_models`, and the assumptions its documentation/index.html states.
 
 use fmi2::decl::ModelDecl;
 
-use crate::stand_in;
 
 /// One FMU to build and package.
 pub struct Fmu {
@@ -43,7 +39,7 @@ the ambient air. Its output is the wire temperature that drives SmaFinger's T_wi
 pub fn fmus() -> [Fmu; 3] {
     let (finger, finger_guid) = (&sma_models::finger::DECL, &sma_models::finger::GUID);
     let (pid, pid_guid) = (&sma_models::pid::DECL, &sma_models::pid::GUID);
-    let (thermal, thermal_guid) = stand_in::thermal(); // (&sma_models::thermal::DECL, &sma_models::thermal::GUID)
+    let (thermal, thermal_guid) = (&sma_models::thermal::DECL, &sma_models::thermal::GUID);
     [
         Fmu {
             package: "sma-finger",

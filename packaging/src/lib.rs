@@ -3,10 +3,11 @@
 
 pub mod binary;
 pub mod cargo;
+pub mod demo;
 pub mod docs;
 pub mod error;
 pub mod fmu;
 pub mod fmus;
-mod stand_in;
+pub mod report;
 
 pub use error::Error;

@@ -1,6 +1,7 @@
 //! `cargo run --release -p packaging`: builds every FMU of the table in `fmus.rs` into
-//! dist/, then (once the lead adds them) prints the physics open-loop table and runs the
-//! closed-loop demo.
+//! dist/, prints the physics open-loop table and the Table I comparison, then runs the
+//! closed-loop demo (out/closed_loop/). `--no-demo` stops after the tables (the tests use it:
+//! they run the closed loop themselves).
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -35,9 +36,14 @@ fn run() -> Result<(), Error> {
     }
     remove_stale_fmus(&dist, &written)?;
 
-    // HOOK (physics open-loop table): print the plant's open-loop response here.
+    print!("\n{}", packaging::report::physics_report());
 
-    // HOOK (closed-loop demo): after packaging, run the closed-loop demo on dist/*.fmu here.
+    if std::env::args().skip(1).any(|a| a == "--no-demo") {
+        return Ok(());
+    }
+    println!("\nClosed loop, SmaPid + SmaFinger through fmpy (paper Figs. 8-11):");
+    let out = workspace.root.join("out").join("closed_loop");
+    packaging::demo::run_closed_loop(&workspace.root, &dist, &out)?;
 
     Ok(())
 }

@@ -4,4 +4,5 @@
 
 pub mod finger;
 pub mod pid;
+pub mod thermal;
 pub mod units;

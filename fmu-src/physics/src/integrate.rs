@@ -49,9 +49,11 @@ pub fn segment(m: &Model, t_wire: f64, xi: f64, s: MechState, len: f64) -> MechS
     if len.is_nan() || len <= 0.0 {
         return s;
     }
-    // The 1e-12 slack keeps round ratios round: 0.01 / 5e-4 evaluates to 20.000000000000004,
-    // which must give 20 substeps, not 21, or the substep grid would depend on the call size.
-    let n = (len / m.dt_max * (1.0 - 1e-12)).ceil().max(1.0);
+    // The slack of 1e-6 substeps keeps round ratios round: a segment length is a difference of
+    // times, e.g. 0.5 − 0.49 = 0.010000000000000009, which must give 40 substeps of 0.25 ms,
+    // not 41, or the substep grid would depend on how the run is cut into calls. It covers
+    // rounding of times up to ~1e6 s and lets a substep exceed dt_max by at most 1e-6·dt_max.
+    let n = (len / m.dt_max - 1e-6).ceil().max(1.0);
     let dt = len / n;
     let mut s = s;
     // saturating cast; `len` is bounded by the caller's finite step

@@ -38,7 +38,11 @@ fn stepping_does_not_allocate() {
         let mut plant = Plant::new(Params::calibrated(), mode, 23.0).unwrap();
         let n = count(|| {
             for k in 0..3000 {
-                let t = if (k / 300) % 2 == 0 { 90.0 } else { 40.0 + k as f64 * 1e-3 };
+                let t = if (k / 300) % 2 == 0 {
+                    90.0
+                } else {
+                    40.0 + k as f64 * 1e-3
+                };
                 plant.advance(t, 1e-3 + 1e-4 * (k % 7) as f64).unwrap();
                 std::hint::black_box(plant.outputs());
             }

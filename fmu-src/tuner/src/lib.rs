@@ -27,6 +27,6 @@ pub use care::{CareSolution, care};
 pub use design::{LmiDesign, LmiOptions, Objective, Vertex, Weights, care_design, lmi_design};
 pub use error::{TuneError, VerificationFailure};
 pub use gains_file::PidGains;
-pub use lmi::SolverOptions;
+pub use lmi::{Formulation, SolverOptions};
 pub use scaling::ScalingMode;
 pub use verify::Verification;

@@ -1,9 +1,10 @@
 //! Assembly and solution of the factor-form LQR LMIs (paper eqs. 15–17) on Clarabel's PSD cones.
 //!
-//! Decision vector x = [P̃ (upper triangle, column-major), Y (m×n, column-major), γ | X].
+//! Decision vector x = [P̃ (upper triangle, column-major), Y (m×n, column-major), Z, γ | X].
 //! Constraints, each written F(x) = F0 + Σ x_j F_j ⪰ 0 and passed as A = −[svec F_j], b = svec F0:
 //! * per vertex, the factor form of (15) (Schur-equivalent, valid for singular Q):
-//!   −[[ÂP̃ + P̃Â' + B̂Y + Y'B̂', P̃Q̂h, Y'R̂h], [Q̂h'P̃, −I, 0], [R̂h'Y, 0, −I]] ⪰ 0;
+//!   −[[ÂP̃ + P̃Â' + B̂Y + Y'B̂', P̃Q̂h, Y'R̂h], [Q̂h'P̃, −I, 0], [R̂h'Y, 0, −I]] ⪰ 0,
+//!   or its shared-quadratic equivalent (see [`Formulation`]);
 //! * (16) as P̃ − εI ⪰ 0;
 //! * the objective block: (17) [[γ, ẑ0'], [ẑ0, P̃]] ⪰ 0 with cost γ, or [[X, I], [I, P̃]] ⪰ 0
 //!   (X ⪰ P̃⁻¹) with cost trace(Ŵ X).
@@ -45,11 +46,13 @@ pub struct SolverOptions {
     pub max_iter: u32,
     /// ε in P̃ ⪰ εI (scaled units; the scaled nominal P̃ is I).
     pub ptilde_floor: f64,
+    /// How the vertex LMIs are written.
+    pub formulation: Formulation,
 }
 
 impl Default for SolverOptions {
     fn default() -> Self {
-        Self { tol: 1e-10, max_iter: 200, ptilde_floor: 1e-9 }
+        Self { tol: 1e-10, max_iter: 200, ptilde_floor: 1e-9, formulation: Formulation::Auto }
     }
 }
 
@@ -70,24 +73,57 @@ pub struct LmiSolution {
     pub status: String,
 }
 
-/// Index layout of the decision vector.
+/// How the vertex LMIs (15) are written. Both describe the same feasible set of (P̃, Y).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Formulation {
+    /// One (2n+m)-cone per vertex: the factor form of (15) as in the lmi-tuning note §3.1.
+    PerVertex,
+    /// The quadratic part P̃QP̃ + Y'RY of (15) is the same on every vertex, so it is bounded once
+    /// by a slack Z: [[Z, P̃Q̂h, Y'R̂h], [Q̂h'P̃, I, 0], [R̂h'Y, 0, I]] ⪰ 0, and each vertex keeps only
+    /// the n×n cone −(ÂP̃ + P̃Â' + B̂Y + Y'B̂') − Z ⪰ 0. (Z = P̃QP̃ + Y'RY is feasible whenever the
+    /// per-vertex form is, and the converse follows by transitivity.) 15 vertices: 134 cone rows
+    /// instead of 436.
+    SharedQuadratic,
+    /// `PerVertex` for one vertex (fewer rows), `SharedQuadratic` otherwise.
+    Auto,
+}
+
+/// Index layout of the decision vector [P̃, Y, Z (shared form only), γ | X].
 struct Layout {
     n: usize,
     m: usize,
+    shared: bool,
+    extra: usize,
 }
 
 impl Layout {
+    fn new(p: &ScaledLmi, formulation: Formulation) -> Self {
+        let n = p.qh.nrows();
+        let shared = match formulation {
+            Formulation::PerVertex => false,
+            Formulation::SharedQuadratic => true,
+            Formulation::Auto => p.vertices.len() > 1,
+        };
+        let extra = match p.objective {
+            ScaledObjective::MinGamma(_) => 1,
+            ScaledObjective::MinTrace(_) => n * (n + 1) / 2,
+        };
+        Self { n, m: p.rh.nrows(), shared, extra }
+    }
     fn n_sym(&self) -> usize {
         self.n * (self.n + 1) / 2
     }
-    fn n_y(&self) -> usize {
-        self.m * self.n
+    fn y_offset(&self) -> usize {
+        self.n_sym()
     }
-    fn n_extra(&self, obj: &ScaledObjective) -> usize {
-        match obj {
-            ScaledObjective::MinGamma(_) => 1,
-            ScaledObjective::MinTrace(_) => self.n_sym(),
-        }
+    fn z_offset(&self) -> usize {
+        self.y_offset() + self.m * self.n
+    }
+    fn extra_offset(&self) -> usize {
+        self.z_offset() + if self.shared { self.n_sym() } else { 0 }
+    }
+    fn n_var(&self) -> usize {
+        self.extra_offset() + self.extra
     }
     /// Symmetric matrix from its upper-triangle column-major entries.
     fn sym(&self, entries: &[f64]) -> DMatrix<f64> {
@@ -104,77 +140,74 @@ impl Layout {
     }
 }
 
-/// The homogeneous (linear) part of every constraint block, at decision vector `x`.
-fn linear_blocks(p: &ScaledLmi, lay: &Layout, x: &[f64]) -> Vec<DMatrix<f64>> {
-    let (n, m) = (lay.n, lay.m);
-    let (ns, ny) = (lay.n_sym(), lay.n_y());
-    let pt = lay.sym(&x[..ns]);
-    let y = DMatrix::from_column_slice(m, n, &x[ns..ns + ny]);
-    let extra = &x[ns + ny..];
-    let nq = p.qh.ncols();
-    let mr = p.rh.ncols();
-    let mut blocks = Vec::with_capacity(p.vertices.len() + 2);
-    let ptq = &pt * &p.qh;
-    let ytr = y.transpose() * &p.rh;
-    for (a, b) in &p.vertices {
-        let by = b * &y;
-        let top = a * &pt + &pt * a.transpose() + &by + by.transpose();
-        let d = n + nq + mr;
-        let mut f = DMatrix::zeros(d, d);
-        f.view_mut((0, 0), (n, n)).copy_from(&(-top));
-        f.view_mut((0, n), (n, nq)).copy_from(&(-&ptq));
-        f.view_mut((n, 0), (nq, n)).copy_from(&(-ptq.transpose()));
-        f.view_mut((0, n + nq), (n, mr)).copy_from(&(-&ytr));
-        f.view_mut((n + nq, 0), (mr, n)).copy_from(&(-ytr.transpose()));
-        blocks.push(f);
+/// [[top, −P̃Q̂h, −Y'R̂h], [·, c·I, 0], [·, 0, c·I]] (symmetric), the factor-form block.
+fn quadratic_block(top: &DMatrix<f64>, ptq: &DMatrix<f64>, ytr: &DMatrix<f64>, corner: f64) -> DMatrix<f64> {
+    let (n, nq, mr) = (top.nrows(), ptq.ncols(), ytr.ncols());
+    let d = n + nq + mr;
+    let mut f = DMatrix::zeros(d, d);
+    f.view_mut((0, 0), (n, n)).copy_from(top);
+    f.view_mut((0, n), (n, nq)).copy_from(&(-ptq));
+    f.view_mut((n, 0), (nq, n)).copy_from(&(-ptq.transpose()));
+    f.view_mut((0, n + nq), (n, mr)).copy_from(&(-ytr));
+    f.view_mut((n + nq, 0), (mr, n)).copy_from(&(-ytr.transpose()));
+    if corner != 0.0 {
+        f.view_mut((n, n), (nq + mr, nq + mr)).fill_with_identity();
+        f.view_mut((n, n), (nq + mr, nq + mr)).scale_mut(corner);
     }
-    blocks.push(pt.clone());
-    match &p.objective {
-        ScaledObjective::MinGamma(_) => {
-            let mut f = DMatrix::zeros(n + 1, n + 1);
-            f[(0, 0)] = extra[0];
-            f.view_mut((1, 1), (n, n)).copy_from(&pt);
-            blocks.push(f);
-        }
-        ScaledObjective::MinTrace(_) => {
-            let xm = lay.sym(extra);
-            let mut f = DMatrix::zeros(2 * n, 2 * n);
-            f.view_mut((0, 0), (n, n)).copy_from(&xm);
-            f.view_mut((n, n), (n, n)).copy_from(&pt);
-            blocks.push(f);
-        }
-    }
-    blocks
+    f
 }
 
-/// The constant part F0 of every constraint block.
-fn constant_blocks(p: &ScaledLmi, lay: &Layout, floor: f64) -> Vec<DMatrix<f64>> {
-    let n = lay.n;
-    let nq = p.qh.ncols();
-    let mr = p.rh.ncols();
-    let mut blocks = Vec::with_capacity(p.vertices.len() + 2);
-    for _ in &p.vertices {
-        let d = n + nq + mr;
-        let mut f = DMatrix::zeros(d, d);
-        f.view_mut((n, n), (nq + mr, nq + mr)).fill_with_identity();
-        blocks.push(f);
+/// Every constraint block F(x) = F0 + Σ x_j F_j ⪰ 0 at decision vector `x`; with
+/// `constant = false` only the linear part Σ x_j F_j, with `constant = true` (and x = 0) F0.
+fn blocks(p: &ScaledLmi, lay: &Layout, x: &[f64], constant: bool, floor: f64) -> Vec<DMatrix<f64>> {
+    let (n, m) = (lay.n, lay.m);
+    let pt = lay.sym(&x[..lay.n_sym()]);
+    let y = DMatrix::from_column_slice(m, n, &x[lay.y_offset()..lay.z_offset()]);
+    let extra = &x[lay.extra_offset()..];
+    let c = if constant { 1.0 } else { 0.0 };
+    let ptq = &pt * &p.qh;
+    let ytr = y.transpose() * &p.rh;
+    let mut out = Vec::with_capacity(p.vertices.len() + 3);
+    let lin = |a: &DMatrix<f64>, b: &DMatrix<f64>| {
+        let by = b * &y;
+        a * &pt + &pt * a.transpose() + &by + by.transpose()
+    };
+    if lay.shared {
+        let z = lay.sym(&x[lay.z_offset()..lay.extra_offset()]);
+        out.push(quadratic_block(&z, &ptq, &ytr, c));
+        for (a, b) in &p.vertices {
+            out.push(-lin(a, b) - &z);
+        }
+    } else {
+        for (a, b) in &p.vertices {
+            out.push(quadratic_block(&(-lin(a, b)), &ptq, &ytr, c));
+        }
     }
-    blocks.push(DMatrix::identity(n, n) * -floor);
-    match &p.objective {
+    out.push(pt.clone() - DMatrix::identity(n, n) * (c * floor));
+    let obj = match &p.objective {
         ScaledObjective::MinGamma(z0) => {
             let mut f = DMatrix::zeros(n + 1, n + 1);
-            f.view_mut((1, 0), (n, 1)).copy_from(z0);
-            f.view_mut((0, 1), (1, n)).copy_from(&z0.transpose());
-            blocks.push(f);
+            f[(0, 0)] = extra[0];
+            if constant {
+                f.view_mut((1, 0), (n, 1)).copy_from(z0);
+                f.view_mut((0, 1), (1, n)).copy_from(&z0.transpose());
+            }
+            f.view_mut((1, 1), (n, n)).copy_from(&pt);
+            f
         }
         ScaledObjective::MinTrace(_) => {
             let mut f = DMatrix::zeros(2 * n, 2 * n);
-            f.view_mut((0, n), (n, n)).fill_with_identity();
-            f.view_mut((n, 0), (n, n)).fill_with_identity();
-            blocks.push(f);
+            f.view_mut((0, 0), (n, n)).copy_from(&lay.sym(extra));
+            f.view_mut((n, n), (n, n)).copy_from(&pt);
+            if constant {
+                f.view_mut((0, n), (n, n)).fill_with_identity();
+                f.view_mut((n, 0), (n, n)).fill_with_identity();
+            }
+            f
         }
-    }
-    blocks
+    };
+    out.push(obj);
+    out
 }
 
 /// Clarabel's svec: upper triangle, column-major, off-diagonals × √2.
@@ -196,11 +229,11 @@ pub fn solve_lmi(p: &ScaledLmi, opts: &SolverOptions) -> Result<LmiSolution, Tun
     if p.vertices.is_empty() {
         return Err(TuneError::InvalidInput("no vertices".into()));
     }
-    let lay = Layout { n, m };
-    let n_var = lay.n_sym() + lay.n_y() + lay.n_extra(&p.objective);
+    let lay = Layout::new(p, opts.formulation);
+    let n_var = lay.n_var();
 
     // b = svec(F0), cones.
-    let f0 = constant_blocks(p, &lay, opts.ptilde_floor);
+    let f0 = blocks(p, &lay, &vec![0.0; n_var], true, opts.ptilde_floor);
     let mut b = Vec::new();
     let mut cones = Vec::with_capacity(f0.len());
     for f in &f0 {
@@ -216,7 +249,7 @@ pub fn solve_lmi(p: &ScaledLmi, opts: &SolverOptions) -> Result<LmiSolution, Tun
     for j in 0..n_var {
         unit[j] = 1.0;
         column.clear();
-        for f in linear_blocks(p, &lay, &unit) {
+        for f in blocks(p, &lay, &unit, false, 0.0) {
             svec_into(&mut column, &f);
         }
         unit[j] = 0.0;
@@ -232,7 +265,7 @@ pub fn solve_lmi(p: &ScaledLmi, opts: &SolverOptions) -> Result<LmiSolution, Tun
 
     // Cost.
     let mut c = vec![0.0; n_var];
-    let off = lay.n_sym() + lay.n_y();
+    let off = lay.extra_offset();
     match &p.objective {
         ScaledObjective::MinGamma(_) => c[off] = 1.0,
         ScaledObjective::MinTrace(w) => {
@@ -277,7 +310,7 @@ pub fn solve_lmi(p: &ScaledLmi, opts: &SolverOptions) -> Result<LmiSolution, Tun
         return Err(TuneError::SolverFailed { status: "Solved with non-finite x".into(), iterations });
     }
     let ptilde = lay.sym(&x[..lay.n_sym()]);
-    let y = DMatrix::from_column_slice(m, n, &x[lay.n_sym()..off]);
+    let y = DMatrix::from_column_slice(m, n, &x[lay.y_offset()..lay.z_offset()]);
     let objective_value = c.iter().zip(x.iter()).map(|(ci, xi)| ci * xi).sum();
     Ok(LmiSolution { ptilde, y, objective_value, iterations, solve_time: sol.solve_time, status: format!("{status:?}") })
 }

@@ -1,0 +1,216 @@
+//! SmaWireThermal: lumped Joule heating and convection of one SMA wire, the heat transfer the
+//! paper's 0.4 s delay stands in for.
+//!
+//! Two ways to drive it: a current (`driver` = false: input `current`, A), or a temperature
+//! command (`driver` = true: input `T_cmd`, degC) tracked by a built-in current source limited
+//! to [0, i_max], so SmaPid's temperature command can drive the wire (PID → thermal → finger).
+
+use fmi2::decl::{DefaultExperiment, ModelDecl};
+use fmi2::snapshot::{Reader, Writer};
+use fmi2::{Model, Variables};
+use sma_thermal::{Drive, ThermalParams, WireThermal};
+
+use crate::units;
+
+fmi2::variables! {
+    /// Every variable of SmaWireThermal.fmu, in modelDescription.xml order.
+    pub struct ThermalVars {
+        /// current through the wire (used when driver = false), A
+        current: Real { vr: 0, causality: Input, variability: Continuous, start: 0.0, unit: "A" },
+        /// temperature command for the built-in driver (used when driver = true), degC
+        T_cmd: Real { vr: 1, causality: Input, variability: Continuous, start: 23.0, unit: "degC" },
+        /// wire temperature, degC
+        T_wire: Real { vr: 10, causality: Output, variability: Continuous, initial: Calculated, unit: "degC", deps: None },
+        /// electrical resistance of the wire, Ohm
+        resistance: Real { vr: 11, causality: Output, variability: Continuous, initial: Calculated, unit: "Ohm", deps: None },
+        /// Joule power, W
+        power: Real { vr: 12, causality: Output, variability: Continuous, initial: Calculated, unit: "W", deps: None },
+        /// current actually flowing (the input, or what the driver delivers), A
+        i_wire: Real { vr: 13, causality: Output, variability: Continuous, initial: Calculated, unit: "A", deps: None },
+        /// wire diameter, m
+        d_wire: Real { vr: 100, causality: Parameter, variability: Fixed, initial: Exact, start: 0.0001, unit: "m", min: 0.0 },
+        /// wire length, m
+        L_wire: Real { vr: 101, causality: Parameter, variability: Fixed, initial: Exact, start: 0.27627, unit: "m", min: 0.0 },
+        /// electrical resistivity, Ohm.m
+        resistivity: Real { vr: 102, causality: Parameter, variability: Fixed, initial: Exact, start: 1.0e-6, unit: "Ohm.m", min: 0.0 },
+        /// mass density, kg/m3
+        density: Real { vr: 103, causality: Parameter, variability: Fixed, initial: Exact, start: 6450.0, unit: "kg/m3", min: 0.0 },
+        /// specific heat capacity, J/(kg.K)
+        heat_capacity: Real { vr: 104, causality: Parameter, variability: Fixed, initial: Exact, start: 837.0, unit: "J/(kg.K)", min: 0.0 },
+        /// convection coefficient to the air (still air ~137; airflow raises it), W/(m2.K)
+        h_conv: Real { vr: 105, causality: Parameter, variability: Tunable, initial: Exact, start: 137.0, unit: "W/(m2.K)", min: 0.0 },
+        /// ambient air temperature, degC
+        T_ambient: Real { vr: 106, causality: Parameter, variability: Tunable, initial: Exact, start: 23.0, unit: "degC" },
+        /// latent heat of the transformation, J/kg
+        latent_heat: Real { vr: 107, causality: Parameter, variability: Fixed, initial: Exact, start: 24.2e3, unit: "J/kg", min: 0.0 },
+        /// austenite start temperature (latent heat band), degC
+        A_s: Real { vr: 108, causality: Parameter, variability: Fixed, initial: Exact, start: 65.5, unit: "degC" },
+        /// austenite finish temperature (latent heat band), degC
+        A_f: Real { vr: 109, causality: Parameter, variability: Fixed, initial: Exact, start: 90.5, unit: "degC" },
+        /// martensite start temperature (latent heat band), degC
+        M_s: Real { vr: 110, causality: Parameter, variability: Fixed, initial: Exact, start: 50.0, unit: "degC" },
+        /// martensite finish temperature (latent heat band), degC
+        M_f: Real { vr: 111, causality: Parameter, variability: Fixed, initial: Exact, start: 25.0, unit: "degC" },
+        /// fraction left untransformed at the finish temperatures
+        finish_fraction: Real { vr: 112, causality: Parameter, variability: Fixed, initial: Exact, start: 0.01, min: 0.0, max: 1.0 },
+        /// driver mode: largest current the source delivers, A
+        i_max: Real { vr: 113, causality: Parameter, variability: Tunable, initial: Exact, start: 0.5, unit: "A", min: 0.0 },
+        /// driver mode: time constant of the unsaturated approach to T_cmd, s
+        tau_drive: Real { vr: 114, causality: Parameter, variability: Tunable, initial: Exact, start: 0.4, unit: "s", min: 0.0 },
+        /// wire temperature at the start time, degC
+        T_wire0: Real { vr: 115, causality: Parameter, variability: Fixed, initial: Exact, start: 23.0, unit: "degC" },
+        /// drive the wire by the temperature command T_cmd instead of the current input
+        driver: Boolean { vr: 200, causality: Parameter, variability: Fixed, initial: Exact, start: false },
+        /// add the latent heat of transformation to the heat capacity
+        latent_heat_on: Boolean { vr: 201, causality: Parameter, variability: Fixed, initial: Exact, start: false },
+    }
+}
+
+/// The one declaration of SmaWireThermal.fmu.
+pub static DECL: ModelDecl = ModelDecl {
+    model_identifier: "SmaWireThermal",
+    model_name: "SmaWireThermal",
+    description: "Lumped Joule heating and natural convection of an SMA wire, optionally with latent heat; current or temperature-command driven",
+    version: env!("CARGO_PKG_VERSION"),
+    units: &[
+        units::A,
+        units::DEG_C,
+        units::OHM,
+        units::W,
+        units::M,
+        units::OHM_M,
+        units::KG_PER_M3,
+        units::J_PER_KG_K,
+        units::W_PER_M2_K,
+        units::J_PER_KG,
+        units::S,
+    ],
+    log_categories: fmi2::STANDARD_LOG_CATEGORIES,
+    default_experiment: DefaultExperiment {
+        start_time: 0.0,
+        stop_time: 10.0,
+        step_size: 1e-3,
+    },
+    variables: <ThermalVars as Variables>::TABLE,
+};
+
+/// GUID of SmaWireThermal.fmu, derived from [`DECL`].
+pub static GUID: [u8; 39] = fmi2::decl::guid(&DECL);
+
+/// The thermal parameters the variables describe, validated.
+pub fn params(v: &ThermalVars) -> Result<ThermalParams, String> {
+    let p = ThermalParams {
+        diameter: v.d_wire,
+        length: v.L_wire,
+        resistivity: v.resistivity,
+        density: v.density,
+        heat_capacity: v.heat_capacity,
+        convection: v.h_conv,
+        t_ambient: v.T_ambient,
+        latent_heat_enabled: v.latent_heat_on,
+        latent_heat: v.latent_heat,
+        a_s: v.A_s,
+        a_f: v.A_f,
+        m_s: v.M_s,
+        m_f: v.M_f,
+        finish_fraction: v.finish_fraction,
+        i_max: v.i_max,
+        tau_drive: v.tau_drive,
+    };
+    p.validate().map_err(|e| e.to_string())?;
+    Ok(p)
+}
+
+/// The wire behind SmaWireThermal.fmu.
+pub struct WireThermalModel {
+    wire: WireThermal,
+}
+
+impl WireThermalModel {
+    fn publish(&self, v: &mut ThermalVars) {
+        let out = self.wire.outputs();
+        v.T_wire = out.t_wire;
+        v.resistance = out.resistance;
+        v.power = out.power;
+        v.i_wire = out.current;
+    }
+
+    fn drive(v: &ThermalVars) -> Drive {
+        if v.driver {
+            Drive::Temperature(v.T_cmd)
+        } else {
+            Drive::Current(v.current)
+        }
+    }
+}
+
+impl Model for WireThermalModel {
+    type Vars = ThermalVars;
+    const DECL: &'static ModelDecl = &DECL;
+    const GUID: &'static [u8; 39] = &GUID;
+
+    fn initialize(vars: &mut ThermalVars, _start_time: f64) -> Result<WireThermalModel, String> {
+        let wire = WireThermal::new(params(vars)?, vars.T_wire0).map_err(|e| e.to_string())?;
+        let model = WireThermalModel { wire };
+        model.publish(vars);
+        Ok(model)
+    }
+
+    fn do_step(&mut self, vars: &mut ThermalVars, _t: f64, h: f64) -> Result<(), String> {
+        self.wire
+            .advance(Self::drive(vars), h)
+            .map_err(|e| e.to_string())?;
+        self.publish(vars);
+        Ok(())
+    }
+
+    fn tunables_changed(&mut self, vars: &ThermalVars) -> Result<(), String> {
+        // Same temperature and phase state, new coefficients.
+        let state = self.wire.save();
+        let mut wire = WireThermal::new(params(vars)?, vars.T_wire).map_err(|e| e.to_string())?;
+        wire.load(&state).map_err(|e| e.to_string())?;
+        self.wire = wire;
+        Ok(())
+    }
+
+    fn save(&self, w: &mut Writer) {
+        w.blob(&self.wire.save());
+    }
+
+    fn load(vars: &ThermalVars, r: &mut Reader) -> Result<WireThermalModel, String> {
+        let mut wire = WireThermal::new(params(vars)?, vars.T_wire0).map_err(|e| e.to_string())?;
+        wire.load(r.blob()?).map_err(|e| e.to_string())?;
+        Ok(WireThermalModel { wire })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_declaration_passes_the_layer_checks() {
+        fmi2::check_model::<WireThermalModel>().expect("valid declaration");
+    }
+
+    #[test]
+    fn start_values_are_the_default_wire() {
+        let p = params(&ThermalVars::start()).expect("valid");
+        assert_eq!(p, ThermalParams::default());
+    }
+
+    #[test]
+    fn driver_mode_heats_towards_the_command() {
+        let mut v = ThermalVars::start();
+        v.driver = true;
+        v.T_cmd = 80.0;
+        let mut m = WireThermalModel::initialize(&mut v, 0.0).expect("valid");
+        let mut t = 0.0;
+        for _ in 0..5000 {
+            m.do_step(&mut v, t, 1e-3).expect("step");
+            t += 1e-3;
+        }
+        assert!((v.T_wire - 80.0).abs() < 0.5, "{}", v.T_wire);
+        assert!(v.i_wire > 0.0 && v.i_wire <= v.i_max);
+    }
+}
