@@ -18,6 +18,8 @@ else:
 
 REFERENCES_DEG = (5.0, 10.0, 15.0, 20.0)
 START_ANGLE_DEG = 32.0
+# The closed loop starts at rest with the wire at ambient temperature.
+AMBIENT_DEGC = 23.0
 SETTLING_BAND_DEG = 0.5
 
 RECORD = [
@@ -30,7 +32,7 @@ RECORD = [
 
 def closed_loop(dist, phi_ref, stop_time=20.0, step_size=1e-3, pid_start=None, finger_start=None):
     """Simulates one step response; returns the recorded structured array."""
-    finger_values = {"phi0": START_ANGLE_DEG}
+    finger_values = {"phi0": START_ANGLE_DEG, "T_phi0": AMBIENT_DEGC, "T_wire0": AMBIENT_DEGC}
     finger_values.update(finger_start or {})
     pid_values = {"phi_ref": phi_ref}
     pid_values.update(pid_start or {})
