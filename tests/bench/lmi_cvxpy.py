@@ -46,8 +46,13 @@ def psd_factor(m):
         return v @ np.diag(np.sqrt(np.clip(w, 0, None)))
 
 
-def solve_case(case):
-    """Build, solve and verify one case; returns (K, bound, solve_time_s, status)."""
+def solve_case(case, form="per_vertex"):
+    """Build, solve and verify one case; returns (K, bound, solve_time_s, status).
+
+    form "per_vertex": one (2n+m) factor-form cone per vertex (lmi-tuning note §3.1);
+    form "shared": the quadratic part bounded once by a slack Z, an n×n cone per vertex
+    (what the Rust side uses for more than one vertex; same feasible set of P̃, Y).
+    """
     verts = [(np.array(v["A"]), np.array(v["B"])) for v in case["vertices"]]
     Q, R = np.array(case["Q"]), np.array(case["R"])
     n, m = verts[0][1].shape
@@ -55,8 +60,20 @@ def solve_case(case):
     P = cp.Variable((n, n), symmetric=True)
     Y = cp.Variable((m, n))
     cons = [P >> 1e-9 * np.eye(n)]
+    if form == "shared":
+        Z = cp.Variable((n, n), symmetric=True)
+        M = cp.bmat([
+            [Z, P @ Qh, Y.T @ Rh],
+            [Qh.T @ P, np.eye(n), np.zeros((n, m))],
+            [Rh.T @ Y, np.zeros((m, n)), np.eye(m)],
+        ])
+        cons.append(0.5 * (M + M.T) >> 0)
     for A, B in verts:
         top = A @ P + P @ A.T + B @ Y + Y.T @ B.T
+        if form == "shared":
+            lin = top + Z
+            cons.append(0.5 * (lin + lin.T) << 0)
+            continue
         M = cp.bmat([
             [top, P @ Qh, Y.T @ Rh],
             [Qh.T @ P, -np.eye(n), np.zeros((n, m))],

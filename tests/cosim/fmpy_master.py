@@ -100,7 +100,10 @@ def simulate(components, connections, stop_time, step_size, record, logging=Fals
             lc.slave.enterInitializationMode()
         for lc in live.values():
             lc.apply_start_values()
-        _route(live, connections)
+        # One pass per component lets a value travel along any chain of connections, so the
+        # first row is consistent (libcosim and ecos iterate the same way).
+        for _ in live:
+            _route(live, connections)
         for lc in live.values():
             lc.slave.exitInitializationMode()
         n_steps = int(round(stop_time / step_size))

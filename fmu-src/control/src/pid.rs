@@ -190,9 +190,9 @@ impl Pid {
         if !inputs.feedforward.is_finite() {
             return Err(PidError::BadInput("feed-forward temperature"));
         }
-        // A sample this close to the step's end belongs to the next step: the master's time
-        // points carry rounding errors of a few ULP.
-        let end = t + h - 1e-9 * h.abs().max(1e-3);
+        // A sample within a millionth of a step of the step's end belongs to the next step:
+        // masters that accumulate time (ecos: t += h) drift by many ULPs over a long run.
+        let end = t + h - 1e-6 * h;
         while self.sample_time(self.state.next_sample) < end {
             self.sample(inputs);
             self.state.next_sample += 1;
