@@ -110,6 +110,19 @@ def solve_case(case, form="per_vertex"):
     return K, bound, prob.solver_stats.solve_time, prob.status
 
 
+def time_case(case, form, runs):
+    times, solver_times = [], []
+    out = None
+    for i in range(runs + 1):
+        t0 = time.perf_counter()
+        out = solve_case(case, form)
+        dt = time.perf_counter() - t0
+        if i > 0:  # the first run warms cvxpy's caches
+            times.append(dt)
+            solver_times.append(out[2])
+    return out, float(np.median(times)) * 1e3, float(np.median(solver_times)) * 1e3
+
+
 def main():
     path = find_json()
     data = json.load(open(path))
@@ -117,32 +130,29 @@ def main():
     print(f"data: {path}")
     print(f"cvxpy {cp.__version__}, Clarabel backend, tol {TOL:g}, median of {runs} runs; "
           f"Rust side: OPENBLAS_NUM_THREADS={data['openblas_threads']}")
-    hdr = (f"{'case':<14} {'vert':>4} {'Rust ms':>9} {'cvxpy ms':>9} {'(solver)':>9} "
-           f"{'speed-up':>8} {'max rel dK':>11} {'bound Rust':>14} {'bound cvxpy':>14} status")
+    print("times in ms, each including problem set-up, solve and verification; (solver) = Clarabel's own time")
+    hdr = (f"{'case':<13} {'vert':>4} {'Rust':>7} {'form':>6} | {'cvxpy':>7} {'(solver)':>8} {'x':>5} {'dK':>8} |"
+           f" {'cvxpy':>7} {'(solver)':>8} {'x':>5} {'dK':>8} | {'bound Rust':>14} {'bound cvxpy':>14}")
+    print(f"{'':<33} | {'cvxpy, per-vertex form':^32} | {'cvxpy, shared-quadratic form':^32} |")
     print(hdr)
     worst = 0.0
     for case in data["cases"]:
-        times, solver_times = [], []
-        K = bound = status = None
-        for i in range(runs + 1):
-            t0 = time.perf_counter()
-            K, bound, st, status = solve_case(case)
-            dt = time.perf_counter() - t0
-            if i > 0:  # first run warms cvxpy's caches
-                times.append(dt)
-                solver_times.append(st)
         rust = case["rust"]
-        med = float(np.median(times)) * 1e3
-        med_solver = float(np.median(solver_times)) * 1e3
-        if K is None:
-            dk = float("nan")
-        else:
-            Kr = np.array(rust["K"])
+        Kr = np.array(rust["K"])
+        cols = []
+        bound_c = float("nan")
+        for form in ("per_vertex", "shared"):
+            (K, bound, _, status), med, med_solver = time_case(case, form, runs)
+            if K is None or status != cp.OPTIMAL:
+                cols.append(f"{med:>7.2f} {med_solver:>8.2f} {'':>5} {status:>8}")
+                continue
             dk = float(np.max(np.abs(K - Kr) / np.abs(Kr)))
             worst = max(worst, dk)
-        print(f"{case['name']:<14} {len(case['vertices']):>4} {rust['median_ms']:>9.3f} {med:>9.2f} "
-              f"{med_solver:>9.2f} {med / rust['median_ms']:>7.1f}x {dk:>11.2e} "
-              f"{rust['bound']:>14.7e} {bound if bound is not None else float('nan'):>14.7e} {status}")
+            bound_c = bound
+            cols.append(f"{med:>7.2f} {med_solver:>8.2f} {med / rust['median_ms']:>4.1f}x {dk:>8.1e}")
+        form_r = {"PerVertex": "pv", "SharedQuadratic": "shared"}.get(rust.get("formulation", ""), "?")
+        print(f"{case['name']:<13} {len(case['vertices']):>4} {rust['median_ms']:>7.3f} {form_r:>6} | "
+              f"{cols[0]} | {cols[1]} | {rust['bound']:>14.7e} {bound_c:>14.7e}")
     print(f"max relative gain difference Rust vs cvxpy over all cases: {worst:.2e}")
 
 
