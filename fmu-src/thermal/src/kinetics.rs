@@ -15,61 +15,46 @@
 //! energy exactly, needs no heating/cooling switch, and gives no latent heat inside the
 //! hysteresis loop, where ξ is frozen.
 
+use sma_physics::kinetics::Kinetics as Play;
+use sma_physics::{Branch, Params, SmaParams};
+
 use crate::ThermalParams;
 
+/// The finger's own play rule (sma_physics), with the slope the latent heat needs.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Kinetics {
-    a_s: f64,
-    m_s: f64,
-    k_a: f64,
-    k_m: f64,
+    play: Play,
 }
 
 impl Kinetics {
     /// Assumes `params` validated (A_s < A_f, M_f < M_s, 0 < p < 1).
     pub fn new(params: &ThermalParams) -> Kinetics {
-        let ln_p = params.finish_fraction.ln();
-        Kinetics {
+        // Only the transformation temperatures and the finish fraction enter the kinetics.
+        let sma = SmaParams {
             a_s: params.a_s,
+            a_f: params.a_f,
             m_s: params.m_s,
-            k_a: ln_p / (params.a_s - params.a_f),
-            k_m: ln_p / (params.m_s - params.m_f),
+            m_f: params.m_f,
+            finish_fraction: params.finish_fraction,
+            ..Params::calibrated().sma
+        };
+        Kinetics {
+            play: Play::new(&sma),
         }
     }
 
     /// ξ after the wire moved monotonically from the state that had `xi0` to `t` (degC),
-    /// and dξ/dT there, 1/K.
+    /// and dξ/dT there, 1/K (0 inside the loop, where ξ is frozen).
     pub fn play(&self, xi0: f64, t: f64) -> (f64, f64) {
-        let (xi_m, slope_m) = self.cooling_bound(t);
-        let (mut xi, mut slope) = if xi_m > xi0 {
-            (xi_m, slope_m)
+        let xi = self.play.update(xi0, t);
+        let slope = if xi < xi0.max(self.play.xi_cooling(t)) {
+            self.play.branch_dxi_dt(t, Branch::Heating)
+        } else if xi > xi0 {
+            self.play.branch_dxi_dt(t, Branch::Cooling)
         } else {
-            (xi0, 0.0)
+            0.0
         };
-        let (xi_a, slope_a) = self.heating_bound(t);
-        if xi_a < xi {
-            xi = xi_a;
-            slope = slope_a;
-        }
         (xi, slope)
-    }
-
-    fn heating_bound(&self, t: f64) -> (f64, f64) {
-        let e = (self.k_a * (self.a_s - t)).exp();
-        if e >= 1.0 {
-            (1.0, 0.0)
-        } else {
-            (e, -self.k_a * e)
-        }
-    }
-
-    fn cooling_bound(&self, t: f64) -> (f64, f64) {
-        let e = (self.k_m * (self.m_s - t)).exp();
-        if e >= 1.0 {
-            (0.0, 0.0)
-        } else {
-            (1.0 - e, self.k_m * e)
-        }
     }
 }
 
