@@ -12,9 +12,10 @@
 // Control law: T_cmd = T_ff(φ_ref) + KP·e + KI·∫e dt + KD·ė, with e = φ − φ_ref in rad
 // (φ below the horizontal, positive down): e > 0 means the finger is too low and heating lifts it.
 
-/// Proportional gain, °C/rad (wire temperature per radian of error).
+/// Proportional gain, °C/rad: wire temperature per radian of error e = φ − φ_ref
+/// (e > 0 when the finger hangs too low, so that heating lifts it).
 pub const KP: f64 = 0.11440028499052429;
-/// Integral gain, °C/(rad·s).
+/// Integral gain, °C/(rad·s), on ∫e dt (e in rad).
 pub const KI: f64 = 7.745966692414837;
-/// Derivative gain, °C·s/rad.
+/// Derivative gain, °C·s/rad, on ė (rad/s).
 pub const KD: f64 = 0.0015621338182255202;

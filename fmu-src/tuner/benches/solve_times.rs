@@ -29,14 +29,25 @@ fn family(count: usize) -> Vec<Vertex> {
     match count {
         1 => vec![pid_plant(0.0, 1e4)],
         5 => a_all.iter().map(|&a| pid_plant(a, 1e4)).collect(),
-        _ => a_all.iter().flat_map(|&a| [0.5e4, 1e4, 2e4].map(|b| pid_plant(a, b))).collect(),
+        _ => a_all
+            .iter()
+            .flat_map(|&a| [0.5e4, 1e4, 2e4].map(|b| pid_plant(a, b)))
+            .collect(),
     }
 }
 
 fn json_matrix(m: &DMatrix<f64>) -> String {
     let rows: Vec<String> = m
         .row_iter()
-        .map(|r| format!("[{}]", r.iter().map(|v| format!("{v:?}")).collect::<Vec<_>>().join(", ")))
+        .map(|r| {
+            format!(
+                "[{}]",
+                r.iter()
+                    .map(|v| format!("{v:?}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
+        })
         .collect();
     format!("[{}]", rows.join(", "))
 }
@@ -54,12 +65,25 @@ struct Case {
 }
 
 fn main() {
-    let weights = Weights { q: DMatrix::identity(3, 3), r: DMatrix::from_element(1, 1, 1e8) };
+    let weights = Weights {
+        q: DMatrix::identity(3, 3),
+        r: DMatrix::from_element(1, 1, 1e8),
+    };
     let mut cases = Vec::new();
     for count in [1, 5, 15] {
         for (tag, objective) in [
-            ("min_gamma", Objective::MinGamma { x0: DVector::from_row_slice(&[1.0, 0.0, 0.0]) }),
-            ("min_trace", Objective::MinTrace { w: DMatrix::identity(3, 3) }),
+            (
+                "min_gamma",
+                Objective::MinGamma {
+                    x0: DVector::from_row_slice(&[1.0, 0.0, 0.0]),
+                },
+            ),
+            (
+                "min_trace",
+                Objective::MinTrace {
+                    w: DMatrix::identity(3, 3),
+                },
+            ),
         ] {
             cases.push(Case {
                 name: format!("{tag}/{count}"),
@@ -71,11 +95,23 @@ fn main() {
     }
 
     let threads = std::env::var("OPENBLAS_NUM_THREADS").unwrap_or_else(|_| "unset".into());
-    println!("sma-tune LMI bench: median of {RUNS} runs (after {WARMUP} warm-up), OPENBLAS_NUM_THREADS={threads}");
-    println!("{:<14} {:>8} {:>11} {:>11} {:>6} {:>14}", "case", "vertices", "median ms", "min ms", "iter", "bound");
+    println!(
+        "sma-tune LMI bench: median of {RUNS} runs (after {WARMUP} warm-up), OPENBLAS_NUM_THREADS={threads}"
+    );
+    println!(
+        "{:<14} {:>8} {:>11} {:>11} {:>6} {:>16} {:>13} {:>14}",
+        "case", "vertices", "median ms", "min ms", "iter", "formulation", "status", "bound"
+    );
     let mut json_cases = Vec::new();
     for case in &cases {
-        let run = || lmi_design(&case.vertices, &case.weights, &case.objective, &LmiOptions::default());
+        let run = || {
+            lmi_design(
+                &case.vertices,
+                &case.weights,
+                &case.objective,
+                &LmiOptions::default(),
+            )
+        };
         let mut last: Option<LmiDesign> = None;
         let mut times = Vec::with_capacity(RUNS);
         for i in 0..WARMUP + RUNS {
@@ -97,38 +133,62 @@ fn main() {
         let med = median(times.clone()) * 1e3;
         let min = times.iter().copied().fold(f64::INFINITY, f64::min) * 1e3;
         println!(
-            "{:<14} {:>8} {:>11.3} {:>11.3} {:>6} {:>14.7e}",
+            "{:<14} {:>8} {:>11.3} {:>11.3} {:>6} {:>16} {:>13} {:>14.7e}",
             case.name,
             case.vertices.len(),
             med,
             min,
             d.iterations,
+            format!("{:?}", d.formulation),
+            d.status,
             d.bound
         );
         let mut s = String::new();
         let _ = write!(s, "{{\"name\": \"{}\", ", case.name);
-        let _ = write!(s, "\"vertices\": [{}], ", case
-            .vertices
-            .iter()
-            .map(|v| format!("{{\"A\": {}, \"B\": {}}}", json_matrix(&v.a), json_matrix(&v.b)))
-            .collect::<Vec<_>>()
-            .join(", "));
-        let _ = write!(s, "\"Q\": {}, \"R\": {}, ", json_matrix(&case.weights.q), json_matrix(&case.weights.r));
+        let _ = write!(
+            s,
+            "\"vertices\": [{}], ",
+            case.vertices
+                .iter()
+                .map(|v| format!(
+                    "{{\"A\": {}, \"B\": {}}}",
+                    json_matrix(&v.a),
+                    json_matrix(&v.b)
+                ))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+        let _ = write!(
+            s,
+            "\"Q\": {}, \"R\": {}, ",
+            json_matrix(&case.weights.q),
+            json_matrix(&case.weights.r)
+        );
         match &case.objective {
             Objective::MinGamma { x0 } => {
-                let _ = write!(s, "\"objective\": \"min_gamma\", \"x0\": {}, ", json_matrix(&DMatrix::from_column_slice(1, x0.len(), x0.as_slice())));
+                let _ = write!(
+                    s,
+                    "\"objective\": \"min_gamma\", \"x0\": {}, ",
+                    json_matrix(&DMatrix::from_column_slice(1, x0.len(), x0.as_slice()))
+                );
             }
             Objective::MinTrace { w } => {
-                let _ = write!(s, "\"objective\": \"min_trace\", \"W\": {}, ", json_matrix(w));
+                let _ = write!(
+                    s,
+                    "\"objective\": \"min_trace\", \"W\": {}, ",
+                    json_matrix(w)
+                );
             }
         }
         let _ = write!(
             s,
-            "\"rust\": {{\"K\": {}, \"bound\": {:?}, \"worst_cost\": {:?}, \"iterations\": {}, \"median_ms\": {med:?}, \"min_ms\": {min:?}}}}}",
+            "\"rust\": {{\"K\": {}, \"bound\": {:?}, \"worst_cost\": {:?}, \"iterations\": {}, \"formulation\": \"{:?}\", \"status\": \"{}\", \"median_ms\": {med:?}, \"min_ms\": {min:?}}}}}",
             json_matrix(&d.k),
             d.bound,
             d.verification.worst_cost,
-            d.iterations
+            d.iterations,
+            d.formulation,
+            d.status
         );
         json_cases.push(s);
     }

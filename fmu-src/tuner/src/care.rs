@@ -9,6 +9,7 @@ use nalgebra::DMatrix;
 
 use crate::TuneError;
 use crate::lyap::{lyapunov, min_eigenvalue, spectral_abscissa, symmetrise};
+use crate::verify::at_most;
 
 /// A stabilising CARE solution and its LQR gain.
 #[derive(Debug, Clone)]
@@ -32,15 +33,25 @@ const NEWTON_STEPS: usize = 6;
 const ACCEPT_RESIDUAL: f64 = 1e-9;
 
 /// Checks that the weights are well-formed: Q n×n symmetric ⪰ 0, R m×m symmetric ≻ 0.
-pub fn check_weights(q: &DMatrix<f64>, r: &DMatrix<f64>, n: usize, m: usize) -> Result<(), TuneError> {
+pub fn check_weights(
+    q: &DMatrix<f64>,
+    r: &DMatrix<f64>,
+    n: usize,
+    m: usize,
+) -> Result<(), TuneError> {
     let bad = |s: String| Err(TuneError::InvalidInput(s));
     if q.shape() != (n, n) || r.shape() != (m, m) {
-        return bad(format!("Q is {:?}, R is {:?}, expected {n}×{n} and {m}×{m}", q.shape(), r.shape()));
+        return bad(format!(
+            "Q is {:?}, R is {:?}, expected {n}×{n} and {m}×{m}",
+            q.shape(),
+            r.shape()
+        ));
     }
     if q.iter().chain(r.iter()).any(|v| !v.is_finite()) {
         return bad("non-finite weight".into());
     }
-    let asym = |x: &DMatrix<f64>| (x - x.transpose()).norm() > 1e-12 * x.norm().max(f64::MIN_POSITIVE);
+    let asym =
+        |x: &DMatrix<f64>| (x - x.transpose()).norm() > 1e-12 * x.norm().max(f64::MIN_POSITIVE);
     if asym(q) || asym(r) {
         return bad("Q and R must be symmetric".into());
     }
@@ -64,7 +75,11 @@ pub fn care(
     let n = a.nrows();
     let m = b.ncols();
     if a.ncols() != n || b.nrows() != n || m == 0 {
-        return Err(TuneError::InvalidInput(format!("A is {:?}, B is {:?}", a.shape(), b.shape())));
+        return Err(TuneError::InvalidInput(format!(
+            "A is {:?}, B is {:?}",
+            a.shape(),
+            b.shape()
+        )));
     }
     if a.iter().chain(b.iter()).any(|v| !v.is_finite()) {
         return Err(TuneError::InvalidInput("non-finite A or B".into()));
@@ -85,7 +100,11 @@ pub fn care(
         let a_cl = a - b * &k;
         match spectral_abscissa(&a_cl) {
             Some(s) if s < 0.0 => {}
-            _ => return Err(TuneError::Care("sign-function solution is not stabilising".into())),
+            _ => {
+                return Err(TuneError::Care(
+                    "sign-function solution is not stabilising".into(),
+                ));
+            }
         }
         let rhs = q + k.transpose() * r * &k;
         let next = lyapunov(&a_cl, &rhs).map_err(|e| TuneError::Care(e.to_string()))?;
@@ -105,8 +124,11 @@ pub fn care(
     let pgp = &p * &g * &p;
     let res = &atp + atp.transpose() - &pgp + q;
     let scale = 2.0 * atp.norm() + pgp.norm() + q.norm();
-    if !(res.norm() <= ACCEPT_RESIDUAL * scale) {
-        return Err(TuneError::Care(format!("residual {:e} of scale {scale:e}", res.norm())));
+    if !at_most(res.norm(), ACCEPT_RESIDUAL * scale) {
+        return Err(TuneError::Care(format!(
+            "residual {:e} of scale {scale:e}",
+            res.norm()
+        )));
     }
     if min_eigenvalue(&p) < -1e-10 * p.norm() {
         return Err(TuneError::Care("P not positive semidefinite".into()));
@@ -160,20 +182,27 @@ fn sign_function_solution(
         }
         if iterations >= SIGN_MAX_ITER {
             return Err(TuneError::Care(
-                "sign iteration did not converge: Hamiltonian eigenvalue (near) the imaginary axis".into(),
+                "sign iteration did not converge: Hamiltonian eigenvalue (near) the imaginary axis"
+                    .into(),
             ));
         }
     }
     let eye = DMatrix::<f64>::identity(n, n);
     let mut lhs = DMatrix::<f64>::zeros(2 * n, n);
-    lhs.view_mut((0, 0), (n, n)).copy_from(&z.view((0, n), (n, n)));
-    lhs.view_mut((n, 0), (n, n)).copy_from(&(z.view((n, n), (n, n)) + &eye));
+    lhs.view_mut((0, 0), (n, n))
+        .copy_from(&z.view((0, n), (n, n)));
+    lhs.view_mut((n, 0), (n, n))
+        .copy_from(&(z.view((n, n), (n, n)) + &eye));
     let mut rhs = DMatrix::<f64>::zeros(2 * n, n);
-    rhs.view_mut((0, 0), (n, n)).copy_from(&(-(z.view((0, 0), (n, n)) + &eye)));
-    rhs.view_mut((n, 0), (n, n)).copy_from(&(-z.view((n, 0), (n, n))));
+    rhs.view_mut((0, 0), (n, n))
+        .copy_from(&(-(z.view((0, 0), (n, n)) + &eye)));
+    rhs.view_mut((n, 0), (n, n))
+        .copy_from(&(-z.view((n, 0), (n, n))));
     let svd = lhs.svd(true, true);
     let eps = 1e-14 * svd.singular_values.max();
-    let p = svd.solve(&rhs, eps).map_err(|e| TuneError::Care(e.into()))?;
+    let p = svd
+        .solve(&rhs, eps)
+        .map_err(|e| TuneError::Care(e.into()))?;
     if p.iter().any(|v| !v.is_finite()) {
         return Err(TuneError::Care("non-finite P".into()));
     }

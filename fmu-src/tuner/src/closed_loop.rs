@@ -50,14 +50,22 @@ pub struct LoopSetup {
 impl LoopSetup {
     /// Feed-forward from `nominal`, plant = `nominal` started at 32° cold, dynamic.
     pub fn nominal(nominal: &Params) -> Self {
-        Self { feed_forward: *nominal, plant: closed_loop_params(nominal), mode: Mode::Dynamic }
+        Self {
+            feed_forward: *nominal,
+            plant: closed_loop_params(nominal),
+            mode: Mode::Dynamic,
+        }
     }
 }
 
 /// The closed-loop plant: `nominal` with the wire detwinned further so the cold equilibrium
 /// at 23 °C is 32° (sma-physics `Params::phi0`; model note §5).
 pub fn closed_loop_params(nominal: &Params) -> Params {
-    Params { phi0: PHI_START_DEG, t_phi0: T_START, ..*nominal }
+    Params {
+        phi0: PHI_START_DEG,
+        t_phi0: T_START,
+        ..*nominal
+    }
 }
 
 /// The feed-forward map: open-loop heating sweep of `p` through the Table I heating points,
@@ -105,7 +113,11 @@ pub fn step_response(
         if (phi - phi_ref_deg).abs() > band {
             last_outside = t;
         }
-        let inputs = PidInputs { phi_ref_deg, phi_deg: phi, feedforward: t_ff };
+        let inputs = PidInputs {
+            phi_ref_deg,
+            phi_deg: phi,
+            feedforward: t_ff,
+        };
         let t_cmd = pid.advance(t, DT, inputs).ok()?;
         t_cmd_max = t_cmd_max.max(t_cmd);
         plant.advance(t_cmd, DT).ok()?;
@@ -113,5 +125,11 @@ pub fn step_response(
     let phi_end = plant.outputs().phi_deg;
     overshoot = overshoot.max(phi_ref_deg - phi_end);
     let settle_time = ((phi_end - phi_ref_deg).abs() <= band).then_some(last_outside + DT);
-    Some(StepResponse { phi_ref: phi_ref_deg, phi_end, overshoot, settle_time, t_cmd_max })
+    Some(StepResponse {
+        phi_ref: phi_ref_deg,
+        phi_end,
+        overshoot,
+        settle_time,
+        t_cmd_max,
+    })
 }

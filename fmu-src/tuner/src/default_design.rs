@@ -19,11 +19,12 @@
 use nalgebra::{DMatrix, DVector};
 use sma_physics::{Branch, Params};
 
+use crate::CareSolution;
 use crate::design::{LmiDesign, LmiOptions, Objective, Weights, care_design, lmi_design};
 use crate::error::TuneError;
 use crate::gains_file::PidGains;
 use crate::linearise::{OperatingPoint, heating_band_points, operating_point};
-use crate::CareSolution;
+use crate::verify::at_most;
 
 /// Design temperature: Table I heating point nearest the paper's θ0 = 10°, °C.
 pub const DESIGN_T0: f64 = 70.25;
@@ -38,12 +39,17 @@ pub const LMI_CARE_AGREEMENT: f64 = 1e-3;
 
 /// The default weights.
 pub fn weights() -> Weights {
-    Weights { q: DMatrix::from_diagonal(&DVector::from_row_slice(&Q_DIAG)), r: DMatrix::from_element(1, 1, R) }
+    Weights {
+        q: DMatrix::from_diagonal(&DVector::from_row_slice(&Q_DIAG)),
+        r: DMatrix::from_element(1, 1, R),
+    }
 }
 
 /// The paper's objective with the default x0.
 pub fn objective() -> Objective {
-    Objective::MinGamma { x0: DVector::from_iterator(3, X0_DEG.iter().map(|d| d.to_radians())) }
+    Objective::MinGamma {
+        x0: DVector::from_iterator(3, X0_DEG.iter().map(|d| d.to_radians())),
+    }
 }
 
 /// The default design and the data it came from.
@@ -65,7 +71,12 @@ pub struct FingerDesign {
 pub fn default_design(p: &Params) -> Result<FingerDesign, TuneError> {
     let point = operating_point(p, DESIGN_T0, Branch::Heating);
     let w = weights();
-    let lmi = lmi_design(std::slice::from_ref(&point.vertex), &w, &objective(), &LmiOptions::default())?;
+    let lmi = lmi_design(
+        std::slice::from_ref(&point.vertex),
+        &w,
+        &objective(),
+        &LmiOptions::default(),
+    )?;
     let care = care_design(&point.vertex, &w)?;
     let lmi_care_diff = lmi
         .k
@@ -73,12 +84,20 @@ pub fn default_design(p: &Params) -> Result<FingerDesign, TuneError> {
         .zip(care.k.iter())
         .map(|(a, b)| (a - b).abs() / b.abs())
         .fold(0.0, f64::max);
-    if !(lmi_care_diff <= LMI_CARE_AGREEMENT) {
-        return Err(TuneError::OracleMismatch { rel_diff: lmi_care_diff });
+    if !at_most(lmi_care_diff, LMI_CARE_AGREEMENT) {
+        return Err(TuneError::OracleMismatch {
+            rel_diff: lmi_care_diff,
+        });
     }
     let gains = PidGains::from_state_gain(&care.k)
         .ok_or_else(|| TuneError::InvalidInput("gain is not 1×3".into()))?;
-    Ok(FingerDesign { point, lmi, care, lmi_care_diff, gains })
+    Ok(FingerDesign {
+        point,
+        lmi,
+        care,
+        lmi_care_diff,
+        gains,
+    })
 }
 
 /// The paper's robust design: common P̃ and Y over the heating-band vertices (b > 0), same

@@ -7,10 +7,10 @@ use nalgebra::{DMatrix, DVector};
 
 use crate::care::{CareSolution, care, check_weights};
 use crate::error::{TuneError, VerificationFailure};
-use crate::lmi::{ScaledLmi, ScaledObjective, SolverOptions, solve_lmi};
+use crate::lmi::{Formulation, ScaledLmi, ScaledObjective, SolverOptions, solve_lmi};
 use crate::lyap::{min_eigenvalue, spectral_abscissa};
 use crate::scaling::{Scaling, ScalingMode, psd_factor};
-use crate::verify::{Verification, cost_of, verify};
+use crate::verify::{Claim, Verification, cost_of, verify};
 
 /// One linear plant ẋ = A x + B u (a vertex of the polytope).
 #[derive(Debug, Clone, PartialEq)]
@@ -51,7 +51,10 @@ pub struct LmiOptions {
 
 impl Default for LmiOptions {
     fn default() -> Self {
-        Self { scaling: ScalingMode::CareCholesky, solver: SolverOptions::default() }
+        Self {
+            scaling: ScalingMode::CareCholesky,
+            solver: SolverOptions::default(),
+        }
     }
 }
 
@@ -66,10 +69,12 @@ pub struct LmiDesign {
     pub bound: f64,
     /// The post-verification record (every vertex).
     pub verification: Verification,
-    /// Clarabel iterations.
+    /// Clarabel iterations (of the accepted solve).
     pub iterations: u32,
     /// Clarabel's status ("Solved" or "AlmostSolved"); the verification is what counts.
     pub status: String,
+    /// Formulation of the accepted solve.
+    pub formulation: Formulation,
     /// Scaling actually applied.
     pub scaling: ScalingMode,
     /// Wall-clock time of the whole call (set-up, scaling CARE, solve, verification), s.
@@ -77,32 +82,50 @@ pub struct LmiDesign {
 }
 
 /// Rejects malformed requests before any numerics.
-fn check_inputs(vertices: &[Vertex], weights: &Weights, objective: &Objective) -> Result<(usize, usize), TuneError> {
-    let first = vertices.first().ok_or_else(|| TuneError::InvalidInput("no vertices".into()))?;
+fn check_inputs(
+    vertices: &[Vertex],
+    weights: &Weights,
+    objective: &Objective,
+) -> Result<(usize, usize), TuneError> {
+    let first = vertices
+        .first()
+        .ok_or_else(|| TuneError::InvalidInput("no vertices".into()))?;
     let (n, m) = first.b.shape();
     if n == 0 || m == 0 {
         return Err(TuneError::InvalidInput("empty B".into()));
     }
     for (i, v) in vertices.iter().enumerate() {
         if v.a.shape() != (n, n) || v.b.shape() != (n, m) {
-            return Err(TuneError::InvalidInput(format!("vertex {i}: A {:?}, B {:?}", v.a.shape(), v.b.shape())));
+            return Err(TuneError::InvalidInput(format!(
+                "vertex {i}: A {:?}, B {:?}",
+                v.a.shape(),
+                v.b.shape()
+            )));
         }
         if v.a.iter().chain(v.b.iter()).any(|x| !x.is_finite()) {
-            return Err(TuneError::InvalidInput(format!("vertex {i}: non-finite entry")));
+            return Err(TuneError::InvalidInput(format!(
+                "vertex {i}: non-finite entry"
+            )));
         }
     }
     check_weights(&weights.q, &weights.r, n, m)?;
     match objective {
         Objective::MinGamma { x0 } => {
             if x0.len() != n || x0.iter().any(|x| !x.is_finite()) || x0.norm() == 0.0 {
-                return Err(TuneError::InvalidInput("x0 must be a finite, non-zero n-vector".into()));
+                return Err(TuneError::InvalidInput(
+                    "x0 must be a finite, non-zero n-vector".into(),
+                ));
             }
         }
         Objective::MinTrace { w } => {
             if w.shape() != (n, n) || w.iter().any(|x| !x.is_finite()) {
-                return Err(TuneError::InvalidInput("W must be a finite n×n matrix".into()));
+                return Err(TuneError::InvalidInput(
+                    "W must be a finite n×n matrix".into(),
+                ));
             }
-            if (w - w.transpose()).norm() > 1e-12 * w.norm() || min_eigenvalue(w) < -1e-12 * w.norm() {
+            if (w - w.transpose()).norm() > 1e-12 * w.norm()
+                || min_eigenvalue(w) < -1e-12 * w.norm()
+            {
                 return Err(TuneError::InvalidInput("W must be symmetric ⪰ 0".into()));
             }
         }
@@ -131,35 +154,78 @@ pub fn lmi_design(
         },
     };
     let lqr_costs = diagnose_polytope(vertices, weights, objective)?;
-    let sol = solve_lmi(&problem, &opts.solver)?;
-    let chol = sol.ptilde.clone().cholesky().ok_or(VerificationFailure::PtildeNotPositive {
-        min_eigenvalue: min_eigenvalue(&sol.ptilde),
-    })?;
-    // K̂ = −Y P̃⁻¹  ⇔  K̂' = −P̃⁻¹ Y'.
-    let k_hat = -chol.solve(&sol.y.transpose()).transpose();
-    let k = scaling.gain_back(&k_hat);
-    let bound = scaling.cost_back(sol.objective_value);
-    let verification = verify(vertices, weights, objective, &k, bound, Some(&lqr_costs))?;
-    Ok(LmiDesign {
-        ptilde: scaling.ptilde_back(&sol.ptilde),
-        k,
-        bound,
-        verification,
-        iterations: sol.iterations,
-        status: sol.status,
-        scaling: scaling.applied,
-        wall_time: started.elapsed().as_secs_f64(),
-    })
+    let attempt = |formulation| -> Result<LmiDesign, TuneError> {
+        let sol = solve_lmi(
+            &problem,
+            &SolverOptions {
+                formulation,
+                ..opts.solver
+            },
+        )?;
+        let chol = sol
+            .ptilde
+            .clone()
+            .cholesky()
+            .ok_or(VerificationFailure::PtildeNotPositive {
+                min_eigenvalue: min_eigenvalue(&sol.ptilde),
+            })?;
+        // K̂ = −Y P̃⁻¹  ⇔  K̂' = −P̃⁻¹ Y'.
+        let k = scaling.gain_back(&-chol.solve(&sol.y.transpose()).transpose());
+        let bound = scaling.cost_back(sol.objective_value);
+        let ptilde = scaling.ptilde_back(&sol.ptilde);
+        let claim = Claim {
+            k: &k,
+            bound,
+            ptilde: Some(&ptilde),
+        };
+        let verification = verify(vertices, weights, objective, claim, Some(&lqr_costs))?;
+        Ok(LmiDesign {
+            k,
+            ptilde,
+            bound,
+            verification,
+            iterations: sol.iterations,
+            status: sol.status,
+            formulation,
+            scaling: scaling.applied,
+            wall_time: 0.0,
+        })
+    };
+    let first = match opts.solver.formulation {
+        Formulation::Auto if vertices.len() > 1 => Formulation::SharedQuadratic,
+        Formulation::Auto => Formulation::PerVertex,
+        f => f,
+    };
+    // The shared-quadratic form is ~3× faster but more often ends AlmostSolved on stiff data;
+    // a rejected answer is re-solved once in the per-vertex form.
+    let retry =
+        opts.solver.formulation == Formulation::Auto && first == Formulation::SharedQuadratic;
+    let mut design = match attempt(first) {
+        Err(TuneError::Verification(_) | TuneError::SolverFailed { .. }) if retry => {
+            attempt(Formulation::PerVertex)?
+        }
+        r => r?,
+    };
+    design.wall_time = started.elapsed().as_secs_f64();
+    Ok(design)
 }
 
 /// Cheap checks that certify infeasibility before the SDP is attempted (an interior-point solver
 /// meets these weakly infeasible problems as AlmostSolved/InsufficientProgress, not as a clean
 /// certificate). Returns the per-vertex LQR costs (lower bounds for the robust cost).
-fn diagnose_polytope(vertices: &[Vertex], weights: &Weights, objective: &Objective) -> Result<Vec<f64>, TuneError> {
+fn diagnose_polytope(
+    vertices: &[Vertex],
+    weights: &Weights,
+    objective: &Objective,
+) -> Result<Vec<f64>, TuneError> {
     let mut costs = Vec::with_capacity(vertices.len());
     for (i, v) in vertices.iter().enumerate() {
-        let sol = care(&v.a, &v.b, &weights.q, &weights.r)
-            .map_err(|e| TuneError::VertexNotStabilisable { vertex: i, reason: e.to_string() })?;
+        let sol = care(&v.a, &v.b, &weights.q, &weights.r).map_err(|e| {
+            TuneError::VertexNotStabilisable {
+                vertex: i,
+                reason: e.to_string(),
+            }
+        })?;
         costs.push(cost_of(objective, &sol.p));
     }
     for i in 0..vertices.len() {
@@ -178,7 +244,10 @@ fn diagnose_polytope(vertices: &[Vertex], weights: &Weights, objective: &Objecti
             }
             let a = &vertices[i].a * lambda + &vertices[j].a * (1.0 - lambda);
             if !spectral_abscissa(&a).is_some_and(|s| s < 0.0) {
-                return Err(TuneError::InputVanishesInPolytope { vertices: (i, j), lambda });
+                return Err(TuneError::InputVanishesInPolytope {
+                    vertices: (i, j),
+                    lambda,
+                });
             }
         }
     }

@@ -16,7 +16,10 @@ pub enum TuneError {
     /// The input matrix passes through zero on the edge between two vertices (B changes sign),
     /// and the plant there, A = λA_i + (1−λ)A_j with B = 0, is not Hurwitz: the polytope contains
     /// an unstabilisable plant, so the robust LMIs are infeasible.
-    InputVanishesInPolytope { vertices: (usize, usize), lambda: f64 },
+    InputVanishesInPolytope {
+        vertices: (usize, usize),
+        lambda: f64,
+    },
     /// A Lyapunov equation A'X + XA + Q = 0 is singular (λ_i + λ_j = 0 for some eigenvalues of A).
     Lyapunov(String),
     /// Clarabel refused the problem data (dimension or settings error).
@@ -41,9 +44,22 @@ pub enum VerificationFailure {
     /// A_i − B_i K is not Hurwitz on vertex `vertex` (spectral abscissa in 1/s).
     Unstable { vertex: usize, max_real_part: f64 },
     /// The true LQR cost of K on vertex `vertex` exceeds the certified bound γ.
-    CostAboveBound { vertex: usize, cost: f64, bound: f64 },
+    CostAboveBound {
+        vertex: usize,
+        cost: f64,
+        bound: f64,
+    },
     /// The bound γ is below the unbeatable per-vertex LQR cost, so it cannot be a valid certificate.
-    BoundBelowLqr { vertex: usize, bound: f64, lqr_cost: f64 },
+    BoundBelowLqr {
+        vertex: usize,
+        bound: f64,
+        lqr_cost: f64,
+    },
+    /// The certificate P = P̃⁻¹ does not bound the cost from x0: x0'P x0 (or trace(W P)) > γ.
+    BoundNotCertified { value: f64, bound: f64 },
+    /// The certificate's Lyapunov inequality fails on vertex `vertex` by more than the tolerance
+    /// (residual λ_max(P̃ L_i) / λ_max(P̃ S), see verify.rs).
+    CertificateViolated { vertex: usize, residual: f64 },
     /// One vertex only: the LMI optimum must equal the LQR cost; a larger γ means a false optimum.
     Suboptimal { bound: f64, lqr_cost: f64 },
 }
@@ -52,17 +68,44 @@ impl fmt::Display for VerificationFailure {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Self::PtildeNotPositive { min_eigenvalue } => {
-                write!(f, "P̃ not positive definite (min eigenvalue {min_eigenvalue:e})")
+                write!(
+                    f,
+                    "P̃ not positive definite (min eigenvalue {min_eigenvalue:e})"
+                )
             }
-            Self::Unstable { vertex, max_real_part } => {
-                write!(f, "vertex {vertex}: A−BK not Hurwitz (max Re λ = {max_real_part:e} 1/s)")
+            Self::Unstable {
+                vertex,
+                max_real_part,
+            } => {
+                write!(
+                    f,
+                    "vertex {vertex}: A−BK not Hurwitz (max Re λ = {max_real_part:e} 1/s)"
+                )
             }
-            Self::CostAboveBound { vertex, cost, bound } => {
-                write!(f, "vertex {vertex}: true cost {cost:e} exceeds the bound γ = {bound:e}")
+            Self::CostAboveBound {
+                vertex,
+                cost,
+                bound,
+            } => {
+                write!(
+                    f,
+                    "vertex {vertex}: true cost {cost:e} exceeds the bound γ = {bound:e}"
+                )
             }
-            Self::BoundBelowLqr { vertex, bound, lqr_cost } => write!(
+            Self::BoundBelowLqr {
+                vertex,
+                bound,
+                lqr_cost,
+            } => write!(
                 f,
                 "vertex {vertex}: bound γ = {bound:e} is below that vertex's LQR cost {lqr_cost:e}"
+            ),
+            Self::BoundNotCertified { value, bound } => {
+                write!(f, "certificate gives x0'P̃⁻¹x0 = {value:e} > γ = {bound:e}")
+            }
+            Self::CertificateViolated { vertex, residual } => write!(
+                f,
+                "vertex {vertex}: Lyapunov certificate violated (relative residual {residual:e})"
             ),
             Self::Suboptimal { bound, lqr_cost } => write!(
                 f,
@@ -78,9 +121,15 @@ impl fmt::Display for TuneError {
             Self::InvalidInput(s) => write!(f, "invalid input: {s}"),
             Self::Care(s) => write!(f, "CARE has no stabilising solution: {s}"),
             Self::VertexNotStabilisable { vertex, reason } => {
-                write!(f, "vertex {vertex} has no stabilising LQR solution ({reason}); no common design exists")
+                write!(
+                    f,
+                    "vertex {vertex} has no stabilising LQR solution ({reason}); no common design exists"
+                )
             }
-            Self::InputVanishesInPolytope { vertices: (i, j), lambda } => write!(
+            Self::InputVanishesInPolytope {
+                vertices: (i, j),
+                lambda,
+            } => write!(
                 f,
                 "B changes sign between vertices {i} and {j} (B = 0 at λ = {lambda:.4}) and that plant is not \
                  Hurwitz: the polytope contains an unstabilisable plant, the robust LMIs are infeasible"
@@ -88,13 +137,22 @@ impl fmt::Display for TuneError {
             Self::Lyapunov(s) => write!(f, "Lyapunov equation singular: {s}"),
             Self::SolverSetup(s) => write!(f, "Clarabel setup failed: {s}"),
             Self::Infeasible { status, iterations } => {
-                write!(f, "LMIs infeasible (Clarabel {status} after {iterations} iterations)")
+                write!(
+                    f,
+                    "LMIs infeasible (Clarabel {status} after {iterations} iterations)"
+                )
             }
             Self::SolverFailed { status, iterations } => {
-                write!(f, "Clarabel gave no usable answer ({status} after {iterations} iterations)")
+                write!(
+                    f,
+                    "Clarabel gave no usable answer ({status} after {iterations} iterations)"
+                )
             }
             Self::OracleMismatch { rel_diff } => {
-                write!(f, "LMI and CARE gains differ by {rel_diff:e} on a single vertex")
+                write!(
+                    f,
+                    "LMI and CARE gains differ by {rel_diff:e} on a single vertex"
+                )
             }
             Self::Verification(v) => write!(f, "answer rejected by post-verification: {v}"),
         }

@@ -22,15 +22,23 @@ impl PidGains {
     /// From the state-feedback gain K (1×3) of x = [δθ, δθ̇, −∫e] (eq. 20): K = [K_P, K_D, K_I].
     /// (The paper lists "K_P, K_I, K_D" but the state order makes K[1] the derivative gain.)
     pub fn from_state_gain(k: &DMatrix<f64>) -> Option<Self> {
-        (k.shape() == (1, 3)).then(|| Self { kp: k[(0, 0)], kd: k[(0, 1)], ki: k[(0, 2)] })
+        (k.shape() == (1, 3)).then(|| Self {
+            kp: k[(0, 0)],
+            kd: k[(0, 1)],
+            ki: k[(0, 2)],
+        })
     }
 
     /// Largest relative difference of the three gains.
     pub fn max_rel_diff(&self, other: &Self) -> f64 {
-        [(self.kp, other.kp), (self.ki, other.ki), (self.kd, other.kd)]
-            .iter()
-            .map(|(a, b)| (a - b).abs() / b.abs().max(f64::MIN_POSITIVE))
-            .fold(0.0, f64::max)
+        [
+            (self.kp, other.kp),
+            (self.ki, other.ki),
+            (self.kd, other.kd),
+        ]
+        .iter()
+        .map(|(a, b)| (a - b).abs() / b.abs().max(f64::MIN_POSITIVE))
+        .fold(0.0, f64::max)
     }
 }
 
@@ -52,14 +60,23 @@ pub fn render(gains: &PidGains, design_lines: &[String]) -> String {
         s.push('\n');
     }
     s.push_str("//\n");
-    s.push_str("// Control law: T_cmd = T_ff(φ_ref) + KP·e + KI·∫e dt + KD·ė, with e = φ − φ_ref in rad\n");
+    s.push_str(
+        "// Control law: T_cmd = T_ff(φ_ref) + KP·e + KI·∫e dt + KD·ė, with e = φ − φ_ref in rad\n",
+    );
     s.push_str("// (φ below the horizontal, positive down): e > 0 means the finger is too low and heating lifts it.\n\n");
     s.push_str(&format!(
-        "/// Proportional gain, °C/rad (wire temperature per radian of error).\npub const KP: f64 = {:?};\n",
+        "/// Proportional gain, °C/rad: wire temperature per radian of error e = φ − φ_ref\n\
+         /// (e > 0 when the finger hangs too low, so that heating lifts it).\npub const KP: f64 = {:?};\n",
         gains.kp
     ));
-    s.push_str(&format!("/// Integral gain, °C/(rad·s).\npub const KI: f64 = {:?};\n", gains.ki));
-    s.push_str(&format!("/// Derivative gain, °C·s/rad.\npub const KD: f64 = {:?};\n", gains.kd));
+    s.push_str(&format!(
+        "/// Integral gain, °C/(rad·s), on ∫e dt (e in rad).\npub const KI: f64 = {:?};\n",
+        gains.ki
+    ));
+    s.push_str(&format!(
+        "/// Derivative gain, °C·s/rad, on ė (rad/s).\npub const KD: f64 = {:?};\n",
+        gains.kd
+    ));
     s
 }
 
@@ -71,5 +88,9 @@ pub fn parse(text: &str) -> Option<PidGains> {
             .find_map(|l| l.strip_prefix(prefix.as_str()))
             .and_then(|rest| rest.trim_end_matches(';').trim().parse::<f64>().ok())
     };
-    Some(PidGains { kp: value("KP")?, ki: value("KI")?, kd: value("KD")? })
+    Some(PidGains {
+        kp: value("KP")?,
+        ki: value("KI")?,
+        kd: value("KD")?,
+    })
 }

@@ -3,13 +3,15 @@
 //! * [`care`]: nalgebra CARE solver (sign function + Newton–Kleinman), the oracle;
 //! * [`lyap`]: Lyapunov solve and spectral abscissa;
 //! * [`scaling`]: CARE-Cholesky scaling of the SDP data;
-//! * [`lmi`]: factor-form LMIs (15)–(17) on Clarabel PSD cones;
-//! * [`verify`]: stability and true-cost-vs-γ check on every vertex;
+//! * [`lmi`]: factor-form LMIs (15)–(17) on Clarabel PSD cones (per-vertex or shared-quadratic);
+//! * [`verify`]: stability, true cost vs γ and the Lyapunov certificate on every vertex;
 //! * [`design`]: the entry points [`lmi_design`] and [`care_design`];
 //! * [`linearise`]: the finger at the Table I points (eqs. 8–10, 20, corrected);
 //! * [`closed_loop`]: the nonlinear Fig. 7 loop, to judge gains;
 //! * [`default_design`]: the finger's default gains and why;
 //! * [`gains_file`]: the PID FMU's defaults file.
+
+#![forbid(unsafe_code)]
 
 pub mod care;
 pub mod closed_loop;

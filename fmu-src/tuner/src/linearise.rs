@@ -48,14 +48,21 @@ fn label(t0: f64, branch: Branch) -> String {
 /// Linearisation at the static equilibrium for `t0` (°C) on `branch`.
 pub fn operating_point(p: &Params, t0: f64, branch: Branch) -> OperatingPoint {
     let lin = statics::linearize(p, t0, branch);
-    OperatingPoint { label: label(t0, branch), vertex: augment(&lin), lin }
+    OperatingPoint {
+        label: label(t0, branch),
+        vertex: augment(&lin),
+        lin,
+    }
 }
 
 /// All 15 Table I points: 8 heating, then 7 cooling.
 pub fn table1_points(p: &Params) -> Vec<OperatingPoint> {
     let heating = table1::HEATING.iter().map(|&(t, _)| (t, Branch::Heating));
     let cooling = table1::COOLING.iter().map(|&(t, _)| (t, Branch::Cooling));
-    heating.chain(cooling).map(|(t, b)| operating_point(p, t, b)).collect()
+    heating
+        .chain(cooling)
+        .map(|(t, b)| operating_point(p, t, b))
+        .collect()
 }
 
 /// The Table I heating points inside the transformation band, where heating lifts the finger

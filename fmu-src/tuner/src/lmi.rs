@@ -12,9 +12,7 @@
 //! Everything here is in the scaled coordinates of `scaling.rs`; the gain is K̂ = −Y P̃⁻¹.
 
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{
-    DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
-};
+use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 use nalgebra::{DMatrix, DVector};
 
 use crate::TuneError;
@@ -48,11 +46,19 @@ pub struct SolverOptions {
     pub ptilde_floor: f64,
     /// How the vertex LMIs are written.
     pub formulation: Formulation,
+    /// Cost on trace(Z) in the shared form (scaled units; the objective itself is O(1)).
+    pub z_trace_weight: f64,
 }
 
 impl Default for SolverOptions {
     fn default() -> Self {
-        Self { tol: 1e-10, max_iter: 200, ptilde_floor: 1e-9, formulation: Formulation::Auto }
+        Self {
+            tol: 1e-10,
+            max_iter: 200,
+            ptilde_floor: 1e-9,
+            formulation: Formulation::Auto,
+            z_trace_weight: 1e-6,
+        }
     }
 }
 
@@ -108,7 +114,12 @@ impl Layout {
             ScaledObjective::MinGamma(_) => 1,
             ScaledObjective::MinTrace(_) => n * (n + 1) / 2,
         };
-        Self { n, m: p.rh.nrows(), shared, extra }
+        Self {
+            n,
+            m: p.rh.nrows(),
+            shared,
+            extra,
+        }
     }
     fn n_sym(&self) -> usize {
         self.n * (self.n + 1) / 2
@@ -141,7 +152,12 @@ impl Layout {
 }
 
 /// [[top, −P̃Q̂h, −Y'R̂h], [·, c·I, 0], [·, 0, c·I]] (symmetric), the factor-form block.
-fn quadratic_block(top: &DMatrix<f64>, ptq: &DMatrix<f64>, ytr: &DMatrix<f64>, corner: f64) -> DMatrix<f64> {
+fn quadratic_block(
+    top: &DMatrix<f64>,
+    ptq: &DMatrix<f64>,
+    ytr: &DMatrix<f64>,
+    corner: f64,
+) -> DMatrix<f64> {
     let (n, nq, mr) = (top.nrows(), ptq.ncols(), ytr.ncols());
     let d = n + nq + mr;
     let mut f = DMatrix::zeros(d, d);
@@ -149,7 +165,8 @@ fn quadratic_block(top: &DMatrix<f64>, ptq: &DMatrix<f64>, ytr: &DMatrix<f64>, c
     f.view_mut((0, n), (n, nq)).copy_from(&(-ptq));
     f.view_mut((n, 0), (nq, n)).copy_from(&(-ptq.transpose()));
     f.view_mut((0, n + nq), (n, mr)).copy_from(&(-ytr));
-    f.view_mut((n + nq, 0), (mr, n)).copy_from(&(-ytr.transpose()));
+    f.view_mut((n + nq, 0), (mr, n))
+        .copy_from(&(-ytr.transpose()));
     if corner != 0.0 {
         f.view_mut((n, n), (nq + mr, nq + mr)).fill_with_identity();
         f.view_mut((n, n), (nq + mr, nq + mr)).scale_mut(corner);
@@ -215,7 +232,11 @@ fn svec_into(out: &mut Vec<f64>, f: &DMatrix<f64>) {
     for col in 0..f.ncols() {
         for row in 0..=col {
             let v = f[(row, col)];
-            out.push(if row == col { v } else { v * std::f64::consts::SQRT_2 });
+            out.push(if row == col {
+                v
+            } else {
+                v * std::f64::consts::SQRT_2
+            });
         }
     }
 }
@@ -272,9 +293,28 @@ pub fn solve_lmi(p: &ScaledLmi, opts: &SolverOptions) -> Result<LmiSolution, Tun
             let mut k = 0;
             for col in 0..n {
                 for row in 0..=col {
-                    c[off + k] = if row == col { w[(row, col)] } else { w[(row, col)] + w[(col, row)] };
+                    c[off + k] = if row == col {
+                        w[(row, col)]
+                    } else {
+                        w[(row, col)] + w[(col, row)]
+                    };
                     k += 1;
                 }
+            }
+        }
+    }
+    // Shared form: Z is free between P̃QP̃ + Y'RY and every −(ÂP̃ + ...), so the optimum is a face
+    // and the interior-point method crawls along it. A small cost on trace(Z) pins Z to its lower
+    // bound (where it is unique) without moving (P̃, Y); it is left out of the reported objective.
+    let objective_cost = c.clone();
+    if lay.shared {
+        let mut k = 0;
+        for col in 0..n {
+            for row in 0..=col {
+                if row == col {
+                    c[lay.z_offset() + k] = opts.z_trace_weight;
+                }
+                k += 1;
             }
         }
     }
@@ -301,16 +341,38 @@ pub fn solve_lmi(p: &ScaledLmi, opts: &SolverOptions) -> Result<LmiSolution, Tun
         | SolverStatus::AlmostPrimalInfeasible
         | SolverStatus::DualInfeasible
         | SolverStatus::AlmostDualInfeasible => {
-            return Err(TuneError::Infeasible { status: format!("{status:?}"), iterations });
+            return Err(TuneError::Infeasible {
+                status: format!("{status:?}"),
+                iterations,
+            });
         }
-        _ => return Err(TuneError::SolverFailed { status: format!("{status:?}"), iterations }),
+        _ => {
+            return Err(TuneError::SolverFailed {
+                status: format!("{status:?}"),
+                iterations,
+            });
+        }
     }
     let x = &sol.x;
     if x.iter().any(|v| !v.is_finite()) {
-        return Err(TuneError::SolverFailed { status: "Solved with non-finite x".into(), iterations });
+        return Err(TuneError::SolverFailed {
+            status: "Solved with non-finite x".into(),
+            iterations,
+        });
     }
     let ptilde = lay.sym(&x[..lay.n_sym()]);
     let y = DMatrix::from_column_slice(m, n, &x[lay.y_offset()..lay.z_offset()]);
-    let objective_value = c.iter().zip(x.iter()).map(|(ci, xi)| ci * xi).sum();
-    Ok(LmiSolution { ptilde, y, objective_value, iterations, solve_time: sol.solve_time, status: format!("{status:?}") })
+    let objective_value = objective_cost
+        .iter()
+        .zip(x.iter())
+        .map(|(ci, xi)| ci * xi)
+        .sum();
+    Ok(LmiSolution {
+        ptilde,
+        y,
+        objective_value,
+        iterations,
+        solve_time: sol.solve_time,
+        status: format!("{status:?}"),
+    })
 }

@@ -7,15 +7,17 @@
 //!   --no-write   compute and print only
 //!   --out PATH   write (or check) PATH instead of the default location
 
+#![forbid(unsafe_code)]
+
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use sma_physics::Params;
+use sma_tune::LmiDesign;
 use sma_tune::closed_loop::{LoopSetup, StepResponse, step_response};
 use sma_tune::default_design::{self, FingerDesign};
 use sma_tune::gains_file::{self, PidGains};
 use sma_tune::linearise::table1_points;
-use sma_tune::LmiDesign;
 
 /// References of the paper's Figs. 8–11, deg.
 const REFERENCES: [f64; 4] = [5.0, 10.0, 15.0, 20.0];
@@ -35,10 +37,19 @@ fn usage() -> ExitCode {
 }
 
 fn print_linearisation(p: &Params) {
-    println!("Linearised plant at the Table I points (eqs. 8-10 corrected, θ = −φ up-positive, u = δT):");
+    println!(
+        "Linearised plant at the Table I points (eqs. 8-10 corrected, θ = −φ up-positive, u = δT):"
+    );
     println!(
         "  {:<8} {:>7} {:>8} {:>13} {:>10} {:>8} {:>14} {:>11}",
-        "point", "ξ", "φ0 deg", "dσ/dT MPa/°C", "A21 1/s²", "A22 1/s", "b rad/(s²·°C)", "dφ/dT °/°C"
+        "point",
+        "ξ",
+        "φ0 deg",
+        "dσ/dT MPa/°C",
+        "A21 1/s²",
+        "A22 1/s",
+        "b rad/(s²·°C)",
+        "dφ/dT °/°C"
     );
     for op in table1_points(p) {
         let l = &op.lin;
@@ -59,7 +70,11 @@ fn print_linearisation(p: &Params) {
 
 fn print_verification(d: &LmiDesign) {
     let v = &d.verification;
-    let worst_re = v.vertices.iter().map(|c| c.max_real_part).fold(f64::NEG_INFINITY, f64::max);
+    let worst_re = v
+        .vertices
+        .iter()
+        .map(|c| c.max_real_part)
+        .fold(f64::NEG_INFINITY, f64::max);
     println!(
         "  Clarabel {} in {} iterations, scaling {:?}, {:.2} ms incl. set-up and verification",
         d.status,
@@ -73,24 +88,49 @@ fn print_verification(d: &LmiDesign) {
         worst_re,
         v.worst_cost,
         v.bound,
-        v.lqr_lower_bound.map(|l| format!(" (per-vertex LQR lower bound {l:.6e})")).unwrap_or_default()
+        v.lqr_lower_bound
+            .map(|l| format!(" (per-vertex LQR lower bound {l:.6e})"))
+            .unwrap_or_default()
     );
+    if let Some(r) = v.certificate_residual {
+        println!(
+            "  certificate P = P̃⁻¹: Lyapunov residual λmax(P̃L)/λmax(P̃S) = {r:.1e} (accepted ≤ 1e-6), x0'P x0 ≤ γ"
+        );
+    }
 }
 
 fn print_gains(label: &str, g: &PidGains) {
     println!("{label}");
-    println!("  K_P = {:>+.6e} °C/rad        ({:+.4e} °C/deg)", g.kp, g.kp.to_radians());
-    println!("  K_I = {:>+.6e} °C/(rad·s)    ({:+.4e} °C/(deg·s))", g.ki, g.ki.to_radians());
-    println!("  K_D = {:>+.6e} °C·s/rad      ({:+.4e} °C·s/deg)", g.kd, g.kd.to_radians());
+    println!(
+        "  K_P = {:>+.6e} °C/rad        ({:+.4e} °C/deg)",
+        g.kp,
+        g.kp.to_radians()
+    );
+    println!(
+        "  K_I = {:>+.6e} °C/(rad·s)    ({:+.4e} °C/(deg·s))",
+        g.ki,
+        g.ki.to_radians()
+    );
+    println!(
+        "  K_D = {:>+.6e} °C·s/rad      ({:+.4e} °C·s/deg)",
+        g.kd,
+        g.kd.to_radians()
+    );
 }
 
 fn closed_loop_line(p: &Params, g: &PidGains) -> Vec<Option<StepResponse>> {
     let setup = LoopSetup::nominal(p);
-    REFERENCES.iter().map(|&r| step_response(&setup, g, r, HORIZON, BAND_DEG)).collect()
+    REFERENCES
+        .iter()
+        .map(|&r| step_response(&setup, g, r, HORIZON, BAND_DEG))
+        .collect()
 }
 
 fn print_closed_loop(results: &[Option<StepResponse>]) {
-    println!("  {:>5} {:>10} {:>14} {:>16} {:>11}", "ref", "φ(20 s)", "overshoot deg", "in ±0.3° from s", "T_cmd max");
+    println!(
+        "  {:>5} {:>10} {:>14} {:>16} {:>11}",
+        "ref", "φ(20 s)", "overshoot deg", "in ±0.3° from s", "T_cmd max"
+    );
     for r in results {
         match r {
             Some(s) => println!(
@@ -98,7 +138,9 @@ fn print_closed_loop(results: &[Option<StepResponse>]) {
                 s.phi_ref,
                 s.phi_end,
                 s.overshoot,
-                s.settle_time.map(|t| format!("{t:.1}")).unwrap_or_else(|| "not settled".into()),
+                s.settle_time
+                    .map(|t| format!("{t:.1}"))
+                    .unwrap_or_else(|| "not settled".into()),
                 s.t_cmd_max
             ),
             None => println!("  simulation failed"),
@@ -107,7 +149,10 @@ fn print_closed_loop(results: &[Option<StepResponse>]) {
 }
 
 fn report(p: &Params, d: &FingerDesign) {
-    println!("\nDefault design: LMI (15)-(17), min γ, one vertex (Table I heating {} °C)", d.point.lin.t0);
+    println!(
+        "\nDefault design: LMI (15)-(17), min γ, one vertex (Table I heating {} °C)",
+        d.point.lin.t0
+    );
     println!(
         "  Q = diag({:e}, {:e}, {:e}) on [δθ rad, δθ̇ rad/s, −∫e rad·s], R = {:.6} on δT °C, x0 = [{}°, 0, 0]",
         default_design::Q_DIAG[0],
@@ -118,29 +163,50 @@ fn report(p: &Params, d: &FingerDesign) {
     );
     print_verification(&d.lmi);
     let k = &d.lmi.k;
-    println!("  LMI  K = [K_P, K_D, K_I] = [{:+.6e}, {:+.6e}, {:+.6e}]", k[0], k[1], k[2]);
+    println!(
+        "  LMI  K = [K_P, K_D, K_I] = [{:+.6e}, {:+.6e}, {:+.6e}]",
+        k[0], k[1], k[2]
+    );
     let c = &d.care.k;
     println!(
         "  CARE K = [K_P, K_D, K_I] = [{:+.6e}, {:+.6e}, {:+.6e}]  (relative residual {:.1e})",
         c[0], c[1], c[2], d.care.residual
     );
-    println!("  max relative LMI − CARE difference {:.2e}: the written values are the exact optimum (CARE)", d.lmi_care_diff);
-    print_gains("\nPID gains (e = φ − φ_ref in rad; T_cmd = T_ff(φ_ref) + K_P e + K_I ∫e dt + K_D ė):", &d.gains);
-    println!("\nClosed loop, nonlinear (Fig. 7: feed-forward + PID, clip [23, 120] °C, 0.4 s delay, start 32° cold):");
+    println!(
+        "  max relative LMI − CARE difference {:.2e}: the written values are the exact optimum (CARE)",
+        d.lmi_care_diff
+    );
+    print_gains(
+        "\nPID gains (e = φ − φ_ref in rad; T_cmd = T_ff(φ_ref) + K_P e + K_I ∫e dt + K_D ė):",
+        &d.gains,
+    );
+    println!(
+        "\nClosed loop, nonlinear (Fig. 7: feed-forward + PID, clip [23, 120] °C, 0.4 s delay, start 32° cold):"
+    );
     print_closed_loop(&closed_loop_line(p, &d.gains));
-    println!("  (the 5° overshoot is the wire mode's swing after the 91.5 °C feed-forward step, the same for any gains;");
+    println!(
+        "  (the 5° overshoot is the wire mode's swing after the 91.5 °C feed-forward step, the same for any gains;"
+    );
     println!("   in quasi-static mode it is 0. 20° fails as in the paper's Fig. 11.)");
 
     match default_design::robust_heating_design(p) {
         Ok((points, r)) => {
             let names: Vec<_> = points.iter().map(|o| o.label.as_str()).collect();
-            println!("\nPaper's robust design (common P̃, Y) over the heating band [{}] (not the default):", names.join(", "));
+            println!(
+                "\nPaper's robust design (common P̃, Y) over the heating band [{}] (not the default):",
+                names.join(", ")
+            );
             print_verification(&r);
             let k = &r.k;
-            println!("  K = [K_P, K_D, K_I] = [{:+.6e}, {:+.6e}, {:+.6e}]", k[0], k[1], k[2]);
+            println!(
+                "  K = [K_P, K_D, K_I] = [{:+.6e}, {:+.6e}, {:+.6e}]",
+                k[0], k[1], k[2]
+            );
             if let Some(g) = PidGains::from_state_gain(k) {
                 print_closed_loop(&closed_loop_line(p, &g));
-                println!("  (overshoot past 10°/15° cannot be undone without cooling below M_s: the hysteresis trap)");
+                println!(
+                    "  (overshoot past 10°/15° cannot be undone without cooling below M_s: the hysteresis trap)"
+                );
             }
         }
         Err(e) => println!("\nPaper's robust design over the heating band: {e}"),
@@ -161,7 +227,10 @@ fn main() -> ExitCode {
             },
             "-h" | "--help" => {
                 println!("usage: sma-tune [--check | --no-write] [--out PATH]");
-                println!("  computes the default PID gains and writes {}", gains_file::default_path().display());
+                println!(
+                    "  computes the default PID gains and writes {}",
+                    gains_file::default_path().display()
+                );
                 return ExitCode::SUCCESS;
             }
             _ => return usage(),
@@ -169,7 +238,9 @@ fn main() -> ExitCode {
     }
     let path = out.unwrap_or_else(gains_file::default_path);
     let p = Params::calibrated();
-    println!("sma-tune: LQR-via-LMI tuning of the SMA finger PID (paper §V), plant Params::calibrated()\n");
+    println!(
+        "sma-tune: LQR-via-LMI tuning of the SMA finger PID (paper §V), plant Params::calibrated()\n"
+    );
     print_linearisation(&p);
     let design = match default_design::default_design(&p) {
         Ok(d) => d,
@@ -184,7 +255,8 @@ fn main() -> ExitCode {
         Mode::Print => ExitCode::SUCCESS,
         Mode::Write => match std::fs::write(&path, text) {
             Ok(()) => {
-                println!("\nwrote {}", path.display());
+                let shown = std::fs::canonicalize(&path).unwrap_or(path);
+                println!("\nwrote {}", shown.display());
                 ExitCode::SUCCESS
             }
             Err(e) => {
@@ -193,14 +265,20 @@ fn main() -> ExitCode {
             }
         },
         Mode::Check => {
-            let current = std::fs::read_to_string(&path).ok().and_then(|t| gains_file::parse(&t));
+            let current = std::fs::read_to_string(&path)
+                .ok()
+                .and_then(|t| gains_file::parse(&t));
             match current {
                 Some(g) if g.max_rel_diff(&design.gains) <= 1e-9 => {
                     println!("\n{} is up to date", path.display());
                     ExitCode::SUCCESS
                 }
                 Some(g) => {
-                    eprintln!("\n{} is stale (differs by {:e}); run `cargo run --release -p sma-tune`", path.display(), g.max_rel_diff(&design.gains));
+                    eprintln!(
+                        "\n{} is stale (differs by {:e}); run `cargo run --release -p sma-tune`",
+                        path.display(),
+                        g.max_rel_diff(&design.gains)
+                    );
                     ExitCode::FAILURE
                 }
                 None => {

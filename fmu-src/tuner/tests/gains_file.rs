@@ -12,9 +12,16 @@ mod written {
 #[test]
 fn defaults_file_equals_the_current_design() {
     let now = default_design(&Params::calibrated()).unwrap().gains;
-    let compiled = sma_tune::PidGains { kp: written::KP, ki: written::KI, kd: written::KD };
+    let compiled = sma_tune::PidGains {
+        kp: written::KP,
+        ki: written::KI,
+        kd: written::KD,
+    };
     let diff = compiled.max_rel_diff(&now);
-    assert!(diff <= 1e-9, "tuned_gains.rs is stale by {diff:e}: run `cargo run --release -p sma-tune`");
+    assert!(
+        diff <= 1e-9,
+        "tuned_gains.rs is stale by {diff:e}: run `cargo run --release -p sma-tune`"
+    );
     let text = std::fs::read_to_string(default_path()).unwrap();
     assert_eq!(parse(&text), Some(compiled));
 }

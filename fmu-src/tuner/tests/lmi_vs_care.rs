@@ -41,7 +41,11 @@ fn trace_objective_gain_equals_care_gain() {
         let rel = max_rel_diff(&d.k, &lqr.k);
         worst = worst.max(rel);
         let j_star = (&w * &lqr.p).trace();
-        assert!((d.bound - j_star).abs() <= 1e-6 * j_star, "bound {} vs {j_star}", d.bound);
+        assert!(
+            (d.bound - j_star).abs() <= 1e-6 * j_star,
+            "bound {} vs {j_star}",
+            d.bound
+        );
     }
     assert!(worst <= 1e-4, "worst relative K difference {worst:e}");
 }
@@ -52,7 +56,9 @@ fn trace_objective_gain_equals_care_gain_on_the_finger() {
     // lightly-costed rate state enough to pin K_D (W = diag(1, 2, 0.5) leaves it at ~1e-4).
     let mut worst: f64 = 0.0;
     for (v, wt) in finger_points() {
-        let obj = Objective::MinTrace { w: wt.q.clone().try_inverse().unwrap() };
+        let obj = Objective::MinTrace {
+            w: wt.q.clone().try_inverse().unwrap(),
+        };
         let lqr = care_design(&v, &wt).unwrap();
         let d = lmi_design(std::slice::from_ref(&v), &wt, &obj, &LmiOptions::default()).unwrap();
         worst = worst.max(max_rel_diff(&d.k, &lqr.k));
@@ -69,11 +75,18 @@ fn min_gamma_attains_lqr_cost_from_x0() {
         let j_star = cost_of(&obj, &lqr.p);
         let d = lmi_design(std::slice::from_ref(&v), &wt, &obj, &LmiOptions::default())
             .unwrap_or_else(|e| panic!("A = {}, B = {}, Q = {}: {e}", v.a, v.b, wt.q));
-        assert!((d.bound - j_star).abs() <= 1e-6 * j_star, "γ {} vs J* {j_star}", d.bound);
+        assert!(
+            (d.bound - j_star).abs() <= 1e-6 * j_star,
+            "γ {} vs J* {j_star}",
+            d.bound
+        );
         // The returned K is optimal *from x0*: its true cost equals J*.
         let (p_k, _) = closed_loop_cost(&v, &wt, &d.k).unwrap();
         let j_k = cost_of(&obj, &p_k);
-        assert!((j_k - j_star).abs() <= 1e-6 * j_star, "J(K) {j_k} vs J* {j_star}");
+        assert!(
+            (j_k - j_star).abs() <= 1e-6 * j_star,
+            "J(K) {j_k} vs J* {j_star}"
+        );
     }
 }
 
@@ -92,14 +105,27 @@ fn min_gamma_pins_gain_only_along_the_trajectory() {
         .find(|l| l.im.abs() < 1e-9)
         .expect("odd dimension: a real eigenvalue exists")
         .re;
-    let ev = (a_cl - DMatrix::identity(3, 3) * lambda).svd(false, true).v_t.unwrap().row(2).transpose();
+    let ev = (a_cl - DMatrix::identity(3, 3) * lambda)
+        .svd(false, true)
+        .v_t
+        .unwrap()
+        .row(2)
+        .transpose();
     let obj = Objective::MinGamma { x0: ev.clone() };
     let d = lmi_design(std::slice::from_ref(&v), &wt, &obj, &LmiOptions::default()).unwrap();
     let j_star = cost_of(&obj, &lqr.p);
     assert!((d.bound - j_star).abs() <= 1e-6 * j_star);
     let kv = (&d.k * &ev)[(0, 0)];
     let kv_star = (&lqr.k * &ev)[(0, 0)];
-    assert!((kv - kv_star).abs() <= 1e-4 * kv_star.abs(), "K v {kv} vs K* v {kv_star}");
+    assert!(
+        (kv - kv_star).abs() <= 1e-4 * kv_star.abs(),
+        "K v {kv} vs K* v {kv_star}"
+    );
     // ... while the gain itself is far from LQR.
-    assert!(max_rel_diff(&d.k, &lqr.k) > 1e-2, "K {} unexpectedly equals K* {}", d.k, lqr.k);
+    assert!(
+        max_rel_diff(&d.k, &lqr.k) > 1e-2,
+        "K {} unexpectedly equals K* {}",
+        d.k,
+        lqr.k
+    );
 }

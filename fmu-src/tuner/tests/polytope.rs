@@ -10,14 +10,21 @@ use sma_tune::{LmiOptions, Objective, ScalingMode, lmi_design};
 fn min_gamma_15_vertices_stable_with_true_cost_below_gamma() {
     let verts = polytope15();
     let wt = diag_weights([1.0; 3], 1e8);
-    let obj = Objective::MinGamma { x0: DVector::from_row_slice(&[1.0, 0.0, 0.0]) };
+    let obj = Objective::MinGamma {
+        x0: DVector::from_row_slice(&[1.0, 0.0, 0.0]),
+    };
     let d = lmi_design(&verts, &wt, &obj, &LmiOptions::default()).unwrap();
     // Independent re-check (not the crate's verifier): Lyapunov cost and poles per vertex.
     for (i, v) in verts.iter().enumerate() {
-        let (p_k, abscissa) = closed_loop_cost(v, &wt, &d.k).unwrap_or_else(|s| panic!("vertex {i}: Re λ {s}"));
+        let (p_k, abscissa) =
+            closed_loop_cost(v, &wt, &d.k).unwrap_or_else(|s| panic!("vertex {i}: Re λ {s}"));
         assert!(abscissa < 0.0);
         let j = cost_of(&obj, &p_k);
-        assert!(j <= d.bound * (1.0 + 1e-8), "vertex {i}: J {j} > γ {}", d.bound);
+        assert!(
+            j <= d.bound * (1.0 + 1e-8),
+            "vertex {i}: J {j} > γ {}",
+            d.bound
+        );
     }
     assert_eq!(d.verification.vertices.len(), 15);
     assert!(d.bound >= d.verification.lqr_lower_bound.unwrap());
@@ -30,14 +37,36 @@ fn min_gamma_15_vertices_stable_with_true_cost_below_gamma() {
 fn trace_objective_15_vertices_is_scaling_invariant() {
     let verts = polytope15();
     let wt = diag_weights([1.0; 3], 1e8);
-    let obj = Objective::MinTrace { w: DMatrix::identity(3, 3) };
-    let run = |scaling| lmi_design(&verts, &wt, &obj, &LmiOptions { scaling, ..Default::default() }).unwrap();
+    let obj = Objective::MinTrace {
+        w: DMatrix::identity(3, 3),
+    };
+    let run = |scaling| {
+        lmi_design(
+            &verts,
+            &wt,
+            &obj,
+            &LmiOptions {
+                scaling,
+                ..Default::default()
+            },
+        )
+        .unwrap()
+    };
     let raw = run(ScalingMode::None);
     let scaled = run(ScalingMode::CareCholesky);
     assert_eq!(scaled.scaling, ScalingMode::CareCholesky);
-    assert!((raw.bound - scaled.bound).abs() < 1e-6 * scaled.bound, "{} vs {}", raw.bound, scaled.bound);
+    assert!(
+        (raw.bound - scaled.bound).abs() < 1e-6 * scaled.bound,
+        "{} vs {}",
+        raw.bound,
+        scaled.bound
+    );
     assert!(max_rel_diff(&raw.k, &scaled.k) < 1e-4);
-    assert!((scaled.bound - 111.3687).abs() < 1e-3, "note §3.2 value, got {}", scaled.bound);
+    assert!(
+        (scaled.bound - 111.3687).abs() < 1e-3,
+        "note §3.2 value, got {}",
+        scaled.bound
+    );
 }
 
 #[test]
@@ -46,7 +75,13 @@ fn lyapunov_cost_agrees_with_simulated_cost() {
     let verts = polytope15();
     let wt = diag_weights([1.0; 3], 1e8);
     let x0 = DVector::from_row_slice(&[1.0, 0.0, 0.0]);
-    let d = lmi_design(&verts, &wt, &Objective::MinGamma { x0: x0.clone() }, &LmiOptions::default()).unwrap();
+    let d = lmi_design(
+        &verts,
+        &wt,
+        &Objective::MinGamma { x0: x0.clone() },
+        &LmiOptions::default(),
+    )
+    .unwrap();
     let v = &verts[d.verification.worst_vertex];
     let a_cl = &v.a - &v.b * &d.k;
     let m = wt.q.clone() + d.k.transpose() * &wt.r * &d.k;
@@ -61,5 +96,9 @@ fn lyapunov_cost_agrees_with_simulated_cost() {
         j += (c1 + 2.0 * c2 + 2.0 * c3 + c4) * (h / 6.0);
     }
     let rel = (j - d.verification.worst_cost).abs() / d.verification.worst_cost;
-    assert!(rel < 1e-3, "simulated {j} vs Lyapunov {}", d.verification.worst_cost);
+    assert!(
+        rel < 1e-3,
+        "simulated {j} vs Lyapunov {}",
+        d.verification.worst_cost
+    );
 }

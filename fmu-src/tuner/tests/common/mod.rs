@@ -13,7 +13,10 @@ pub fn pid_plant(a: f64, c: f64, b: f64) -> Vertex {
 }
 
 pub fn diag_weights(q: [f64; 3], r: f64) -> Weights {
-    Weights { q: DMatrix::from_diagonal(&DVector::from_row_slice(&q)), r: DMatrix::from_element(1, 1, r) }
+    Weights {
+        q: DMatrix::from_diagonal(&DVector::from_row_slice(&q)),
+        r: DMatrix::from_element(1, 1, r),
+    }
 }
 
 /// The note's 15-vertex polytope: a ∈ {−3.5, −1.75, 0, 1.75, 3.5} × b ∈ {0.5, 1, 2}·1e4.
@@ -28,5 +31,8 @@ pub fn polytope15() -> Vec<Vertex> {
 }
 
 pub fn max_rel_diff(a: &DMatrix<f64>, b: &DMatrix<f64>) -> f64 {
-    a.iter().zip(b.iter()).map(|(x, y)| (x - y).abs() / y.abs().max(1e-300)).fold(0.0, f64::max)
+    a.iter()
+        .zip(b.iter())
+        .map(|(x, y)| (x - y).abs() / y.abs().max(1e-300))
+        .fold(0.0, f64::max)
 }
