@@ -66,8 +66,8 @@ fmi2::variables! {
         delta: Real { vr: 117, causality: Parameter, variability: Fixed, initial: Exact, start: 0.0065, unit: "m", min: 0.0 },
         /// gravitational acceleration, m/s2
         g: Real { vr: 118, causality: Parameter, variability: Fixed, initial: Exact, start: 9.81, unit: "m/s2" },
-        /// joint damping ratio relative to the martensite wire mode
-        zeta: Real { vr: 119, causality: Parameter, variability: Tunable, initial: Exact, start: 0.7, min: 0.0 },
+        /// joint damping ratio relative to the martensite wire mode (1.5: critical on the stiffer hot mode)
+        zeta: Real { vr: 119, causality: Parameter, variability: Tunable, initial: Exact, start: 1.5, min: 0.0 },
         /// external torque on the joint, positive pulling the link down, N.m
         load_torque: Real { vr: 120, causality: Parameter, variability: Tunable, initial: Exact, start: 0.0, unit: "N.m" },
         /// transport delay between T_wire and the wire (stands in for heat transfer), s

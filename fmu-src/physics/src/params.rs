@@ -258,7 +258,8 @@ impl Params {
                 length: 0.05,
                 delta: 6.5e-3,
                 g: 9.81,
-                damping_ratio: 0.7,
+                // Critically damped on the hot (austenite) wire mode: see docs/model.md.
+                damping_ratio: 1.5,
                 load_torque: 0.0,
             },
             delay: 0.4,
@@ -569,7 +570,16 @@ mod tests {
         let c = Params::calibrated();
         assert!((c.wire.length - 0.276266).abs() < 1e-6, "{}", c.wire.length);
         assert!((Params::paper().wire.length - 0.274321).abs() < 1e-6);
-        assert!((c.damping_coefficient() - 1.8792e-3).abs() < 1e-7);
+        // The note's c is for its ζ = 0.7; c scales linearly with ζ.
+        let note = Params {
+            finger: FingerParams {
+                damping_ratio: 0.7,
+                ..c.finger
+            },
+            ..c
+        };
+        assert!((note.damping_coefficient() - 1.8792e-3).abs() < 1e-7);
+        assert!((c.damping_coefficient() - 1.8792e-3 * 1.5 / 0.7).abs() < 1e-7);
     }
 
     #[test]

@@ -116,7 +116,10 @@ mod tests {
 
     #[test]
     fn linearisation_at_70_25_matches_the_note() {
-        let l = linearize(&Params::calibrated(), 70.25, Branch::Heating);
+        // The note linearises with ζ = 0.7 (the default is 1.5; only A22 depends on it).
+        let mut p = Params::calibrated();
+        p.finger.damping_ratio = 0.7;
+        let l = linearize(&p, 70.25, Branch::Heating);
         assert!((l.phi_deg - 10.60).abs() < 0.01, "{}", l.phi_deg);
         assert!((l.a[1][0] + 5122.0).abs() < 3.0, "{:?}", l.a);
         assert!((l.a[1][1] + 75.17).abs() < 0.05, "{:?}", l.a);

@@ -1,4 +1,4 @@
-//! The PID defaults file `fmu-src/sma-pid/src/tuned_gains.rs`: rendering, parsing, location.
+//! The PID defaults file `fmu-src/control/src/tuned_gains.rs`: rendering, parsing, location.
 //!
 //! The PID works on e = φ − φ_ref in rad (positive when the finger is too low, so that heating
 //! lifts it): T_cmd = T_ff(φ_ref) + K_P e + K_I ∫e dt + K_D ė (model note §4.1).
@@ -44,7 +44,7 @@ impl PidGains {
 
 /// Where the PID FMU build takes its defaults.
 pub fn default_path() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../SmaPid/src/tuned_gains.rs")
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../control/src/tuned_gains.rs")
 }
 
 /// Renders the file: a header saying which design produced the gains, then three constants.

@@ -1,5 +1,5 @@
 //! `sma-tune`: tunes the finger PID (paper §V), prints the gains with units and the
-//! verification, and writes them to the PID FMU's defaults (fmu-src/sma-pid/src/tuned_gains.rs).
+//! verification, and writes them to the PID FMU's defaults (fmu-src/control/src/tuned_gains.rs).
 //!
 //! Usage: sma-tune [--check | --no-write] [--out PATH]
 //!   (no flag)    compute, print, write the defaults file
@@ -185,9 +185,9 @@ fn report(p: &Params, d: &FingerDesign) {
     );
     print_closed_loop(&closed_loop_line(p, &d.gains));
     println!(
-        "  (the 5° overshoot is the wire mode's swing after the 91.5 °C feed-forward step, the same for any gains;"
+        "  (20° fails as in the paper's Fig. 11: the feed-forward asks for 33 °C, below A_s, and only"
     );
-    println!("   in quasi-static mode it is 0. 20° fails as in the paper's Fig. 11.)");
+    println!("   the integrator can add heat.)");
 
     match default_design::robust_heating_design(p) {
         Ok((points, r)) => {

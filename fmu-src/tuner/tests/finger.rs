@@ -68,12 +68,14 @@ fn linearisation_matches_finite_differences_of_the_nonlinear_plant() {
 
 #[test]
 fn design_vertex_matches_the_model_note() {
-    // sma-model note §3.2: A_a = [[0,1,0],[−5122,−75.2,0],[1,0,0]], B_a = [0, 105.0, 0]', φ0 = 10.60°.
+    // sma-model note §3.2: A_a = [[0,1,0],[−5122,−75.2,0],[1,0,0]], B_a = [0, 105.0, 0]', φ0 = 10.60°,
+    // for its joint damping ζ = 0.7; A22 = −c/I scales with ζ (the default is 1.5).
     let d = default_design(&Params::calibrated()).unwrap();
     let v = &d.point.vertex;
+    let zeta = Params::calibrated().finger.damping_ratio;
     assert!((d.point.lin.phi_deg - 10.60).abs() < 0.01);
     assert!((v.a[(1, 0)] + 5122.0).abs() < 3.0);
-    assert!((v.a[(1, 1)] + 75.2).abs() < 0.1);
+    assert!((v.a[(1, 1)] + 75.2 * zeta / 0.7).abs() < 0.1 * zeta / 0.7);
     assert!((v.b[(1, 0)] - 105.0).abs() < 0.5);
 }
 

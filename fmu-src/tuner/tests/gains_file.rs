@@ -6,7 +6,7 @@ use sma_tune::gains_file::{default_path, parse, render};
 
 mod written {
     // The file as the PID FMU crate compiles it.
-    include!("../../SmaPid/src/tuned_gains.rs");
+    include!("../../control/src/tuned_gains.rs");
 }
 
 #[test]
