@@ -28,9 +28,7 @@ pub fn run_closed_loop(root: &Path, dist: &Path, out: &Path) -> Result<(), Error
 }
 
 fn run(command: &mut Command, what: &str) -> Result<(), Error> {
-    let status = command
-        .status()
-        .map_err(Error::io(what.to_string()))?;
+    let status = command.status().map_err(Error::io(what.to_string()))?;
     if status.success() {
         Ok(())
     } else {

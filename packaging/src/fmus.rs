@@ -5,7 +5,6 @@
 
 use fmi2::decl::ModelDecl;
 
-
 /// One FMU to build and package.
 pub struct Fmu {
     /// cargo package of the FMU's cdylib crate

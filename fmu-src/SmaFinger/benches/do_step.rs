@@ -159,12 +159,17 @@ fn side_by_side(mut fmu_pass: impl FnMut(f64), mut core_pass: impl FnMut()) -> (
 fn report(what: &str, fmi: f64, core: f64) {
     println!("{what}");
     println!("  physics core (Plant::advance + outputs): {core:7.1} ns/step");
-    println!("  FMU:                                     {fmi:7.1} ns/step   ({:+.1} %)", (fmi / core - 1.0) * 100.0);
+    println!(
+        "  FMU:                                     {fmi:7.1} ns/step   ({:+.1} %)",
+        (fmi / core - 1.0) * 100.0
+    );
 }
 
 fn main() {
     let lib = unsafe { Library::new(library_path()).expect("load SmaFinger") };
-    println!("SmaFinger, 1 ms communication step, default parameters, {STEPS} steps per pass, median of {PASSES} passes");
+    println!(
+        "SmaFinger, 1 ms communication step, default parameters, {STEPS} steps per pass, median of {PASSES} passes"
+    );
 
     let fmu = Fmu::new(&lib);
     let mut plant = Plant::new(Params::calibrated(), Mode::Dynamic, 23.0).expect("valid plant");
@@ -173,8 +178,15 @@ fn main() {
         |t0| phi_fmi = fmu.pass(t0, input),
         || phi_core = direct_pass(&mut plant, input),
     );
-    assert_eq!(phi_fmi, phi_core, "FMU and core must compute the same trajectory");
-    report("fmi2SetReal + fmi2DoStep + fmi2GetReal, input sweeping 23..100 degC:", fmi, core);
+    assert_eq!(
+        phi_fmi, phi_core,
+        "FMU and core must compute the same trajectory"
+    );
+    report(
+        "fmi2SetReal + fmi2DoStep + fmi2GetReal, input sweeping 23..100 degC:",
+        fmi,
+        core,
+    );
     drop(fmu);
 
     let fmu = Fmu::new(&lib);
