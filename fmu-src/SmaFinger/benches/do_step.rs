@@ -69,6 +69,8 @@ struct Fmu<'l> {
 impl<'l> Fmu<'l> {
     fn new(lib: &'l Library) -> Fmu<'l> {
         let guid = CString::new(fmi2::decl::guid_str(&sma_models::finger::GUID)).expect("no NUL");
+        // SAFETY: the symbols are SmaFinger's fmi2 functions with these C signatures (FMI 2.0
+        // headers); every pointer passed is valid for the call; NULL callbacks are allowed.
         unsafe {
             let instantiate: Symbol<Instantiate> = lib.get(b"fmi2Instantiate\0").expect("symbol");
             let setup: Symbol<Setup> = lib.get(b"fmi2SetupExperiment\0").expect("symbol");
@@ -102,6 +104,7 @@ impl<'l> Fmu<'l> {
         let mut phi = 0.0;
         for k in 0..STEPS {
             let t = input(k);
+            // SAFETY: live component; one-element arrays that outlive the calls.
             unsafe {
                 (self.set_real)(self.c, &VR_T_WIRE, 1, &t);
                 (self.do_step)(self.c, t0 + k as f64 * STEP, STEP, 1);
@@ -114,8 +117,10 @@ impl<'l> Fmu<'l> {
 
     /// DoStep alone, the input set once before the pass.
     fn pass_do_step_only(&self, t0: f64, t_wire: f64) {
+        // SAFETY: live component; a one-element array that outlives the call.
         unsafe { (self.set_real)(self.c, &VR_T_WIRE, 1, &t_wire) };
         for k in 0..STEPS {
+            // SAFETY: live component.
             unsafe { (self.do_step)(self.c, t0 + k as f64 * STEP, STEP, 1) };
         }
     }
@@ -123,6 +128,7 @@ impl<'l> Fmu<'l> {
 
 impl Drop for Fmu<'_> {
     fn drop(&mut self) {
+        // SAFETY: the component came from fmi2Instantiate and is freed once, here.
         unsafe { (self.free)(self.c) }
     }
 }
@@ -166,6 +172,7 @@ fn report(what: &str, fmi: f64, core: f64) {
 }
 
 fn main() {
+    // SAFETY: loading SmaFinger.so runs no initialisers beyond Rust's own (no global state).
     let lib = unsafe { Library::new(library_path()).expect("load SmaFinger") };
     println!(
         "SmaFinger, 1 ms communication step, default parameters, {STEPS} steps per pass, median of {PASSES} passes"

@@ -19,6 +19,7 @@
 //! refused with `fmi2Error`).
 
 pub mod abi;
+pub mod alloc_count;
 pub mod check;
 pub mod decl;
 mod exports;

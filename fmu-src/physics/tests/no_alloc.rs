@@ -1,35 +1,14 @@
 //! `advance` and `outputs` never touch the heap, in either mode, with or without delay-line
-//! overflow (an FMU's doStep must not allocate). The counting allocator is test-only.
+//! overflow (an FMU's doStep must not allocate). The counting allocator is the FMI layer's
+//! (the crate that holds the project's `unsafe`); it is a dev-dependency only.
 
 use sma_physics::{Mode, Params, Plant};
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
-thread_local! {
-    /// Allocations made by this thread while counting; other test threads do not count.
-    static COUNT: Cell<Option<usize>> = const { Cell::new(None) };
-}
-
-struct Counting;
-
-// SAFETY: forwards to the system allocator unchanged; only counts calls.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        COUNT.with(|c| c.set(c.get().map(|n| n + 1)));
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
 
 #[global_allocator]
-static ALLOCATOR: Counting = Counting;
+static ALLOCATOR: fmi2::alloc_count::CountingAllocator = fmi2::alloc_count::CountingAllocator;
 
-fn count<F: FnOnce()>(f: F) -> usize {
-    COUNT.with(|c| c.set(Some(0)));
-    f();
-    COUNT.with(|c| c.replace(None)).unwrap_or(usize::MAX)
+fn count<F: FnOnce()>(f: F) -> u64 {
+    fmi2::alloc_count::allocations_during(f).1
 }
 
 #[test]
