@@ -1,0 +1,258 @@
+"""Every FMU through fmpy: misuse is answered with fmi2Error and a log message (never a
+crash), the FMU state restores and serializes bit-identically, damaged states are refused,
+and instances are independent of each other and of threads."""
+
+import math
+import os
+import threading
+from dataclasses import dataclass
+
+import pytest
+from fmpy.fmi1 import FMICallException
+
+from slave_util import Slave, run_steps
+
+
+@dataclass(frozen=True)
+class Profile:
+    """What each FMU offers the generic tests: an input with two values to drive it, a fixed
+    and a tunable parameter with a legal new value, the outputs to compare, start values."""
+
+    fmu: str
+    input: str
+    drive: float
+    other_drive: float
+    fixed: str
+    fixed_value: float
+    tunable: str
+    tunable_value: float
+    outputs: tuple
+    start: tuple = ()
+
+
+PROFILES = [
+    Profile("SmaFinger", "T_wire", 91.5, 60.0, "delay", 0.1, "zeta", 1.0,
+            ("phi", "xi", "sigma", "force")),
+    Profile("SmaPid", "phi", 15.0, 8.0, "sample_period", 0.02, "Kp", 0.5,
+            ("T_cmd", "T_ff"), (("phi_ref", 10.0),)),
+    Profile("SmaWireThermal", "current", 0.2, 0.1, "d_wire", 2e-4, "h_conv", 150.0,
+            ("T_wire", "resistance", "power", "i_wire")),
+]
+
+
+@pytest.fixture(params=PROFILES, ids=lambda p: p.fmu)
+def profile(request):
+    return request.param
+
+
+@pytest.fixture
+def path(dist, profile):
+    return os.path.join(dist, f"{profile.fmu}.fmu")
+
+
+_names = iter(range(10**6))
+
+
+def fresh(path, profile, tag, initialize=True):
+    """A new instance with a unique name (log messages are looked up by instance name)."""
+    s = Slave(path, f"{profile.fmu}_{tag}_{next(_names)}")
+    if initialize:
+        s.initialize(**dict(profile.start))
+    return s
+
+
+def assert_error_logged(slave, call, fragment):
+    before = len(slave.messages())
+    with pytest.raises(FMICallException) as err:
+        call()
+    assert err.value.status == 3, f"expected fmi2Error, got status {err.value.status}"
+    new = slave.messages()[before:]
+    assert any(fragment.lower() in m.lower() for _, _, m in new), f"no log containing {fragment!r}: {new}"
+
+
+def test_do_step_before_initialization_is_an_error(path, profile):
+    s = fresh(path, profile, "early_step", initialize=False)
+    try:
+        assert_error_logged(s, lambda: s.fmu.doStep(0.0, 1e-3), "fmi2DoStep")
+    finally:
+        s.close()
+
+
+def test_get_real_before_initialization_is_an_error(path, profile):
+    s = fresh(path, profile, "early_get", initialize=False)
+    try:
+        assert_error_logged(s, lambda: s.get_real(profile.outputs[0]), "fmi2GetReal")
+    finally:
+        s.close()
+
+
+def test_fixed_parameter_cannot_change_after_initialization(path, profile):
+    s = fresh(path, profile, "fixed")
+    try:
+        assert_error_logged(s, lambda: s.set_real(**{profile.fixed: profile.fixed_value}), profile.fixed)
+    finally:
+        s.close()
+
+
+def test_tunable_parameter_changes_mid_run(path, profile):
+    s = fresh(path, profile, "tunable")
+    try:
+        s.fmu.doStep(0.0, 1e-3)
+        s.set_real(**{profile.tunable: profile.tunable_value})
+        s.fmu.doStep(1e-3, 1e-3)
+        assert s.get_real(profile.tunable)[0] == profile.tunable_value
+    finally:
+        s.close()
+
+
+def test_unknown_value_reference_is_an_error(path, profile):
+    s = fresh(path, profile, "unknown_vr")
+    try:
+        assert_error_logged(s, lambda: s.fmu.getReal([987654]), "987654")
+    finally:
+        s.close()
+
+
+def test_null_arrays_with_nvr_are_an_error(path, profile):
+    s = fresh(path, profile, "null")
+    try:
+        def call():
+            status = s.fmu.fmi2GetReal(s.fmu.component, None, 1, None)
+            if status != 0:
+                raise FMICallException("fmi2GetReal", status)
+        assert_error_logged(s, call, "null")
+    finally:
+        s.close()
+
+
+def test_nan_input_is_an_error_and_not_stored(path, profile):
+    s = fresh(path, profile, "nan")
+    try:
+        before = s.get_real(profile.input)[0]
+        assert_error_logged(s, lambda: s.set_real(**{profile.input: math.nan}), profile.input)
+        assert s.get_real(profile.input)[0] == before
+    finally:
+        s.close()
+
+
+@pytest.mark.parametrize("h", [0.0, -1e-3])
+def test_non_positive_step_is_an_error(path, profile, h):
+    s = fresh(path, profile, "bad_step")
+    try:
+        assert_error_logged(s, lambda: s.fmu.doStep(0.0, h), "step")
+    finally:
+        s.close()
+
+
+def test_wrong_guid_fails_to_instantiate(path, profile):
+    with pytest.raises(Exception, match="Failed to instantiate"):
+        Slave(path, f"{profile.fmu}_wrong_guid", guid="{00000000-0000-0000-0000-000000000000}")
+
+
+def test_free_instance_of_null_is_harmless(path, profile):
+    s = fresh(path, profile, "free_null", initialize=False)
+    try:
+        s.fmu.fmi2FreeInstance(None)
+        s.initialize(**dict(profile.start))
+        s.fmu.doStep(0.0, 1e-3)
+    finally:
+        s.close()
+
+
+def drive(profile, n, value=None):
+    return [{profile.input: profile.drive if value is None else value}] + [{}] * (n - 1)
+
+
+def test_fmu_state_restores_bit_identically(path, profile):
+    s = fresh(path, profile, "restore")
+    try:
+        run_steps(s, drive(profile, 600), 1e-3, profile.outputs)
+        state = s.fmu.getFMUState()
+        rest = drive(profile, 500, profile.other_drive)
+        first = run_steps(s, rest, 1e-3, profile.outputs, t_start=0.6)
+        s.fmu.setFMUState(state)
+        again = run_steps(s, rest, 1e-3, profile.outputs, t_start=0.6)
+        s.fmu.freeFMUState(state)
+        assert first == again
+        assert first[0] != first[-1], "the run must move, or the comparison proves nothing"
+    finally:
+        s.close()
+
+
+def test_serialized_state_continues_bit_identically_in_a_fresh_instance(path, profile):
+    a = fresh(path, profile, "ser_a")
+    b = fresh(path, profile, "ser_b")
+    try:
+        run_steps(a, drive(profile, 700), 1e-3, profile.outputs)
+        state = a.fmu.getFMUState()
+        data = a.fmu.serializeFMUState(state)
+        a.fmu.freeFMUState(state)
+        restored = b.fmu.deserializeFMUState(data)
+        b.fmu.setFMUState(restored)
+        b.fmu.freeFMUState(restored)
+        rest = drive(profile, 800, profile.other_drive)
+        assert run_steps(a, rest, 1e-3, profile.outputs, 0.7) == run_steps(b, rest, 1e-3, profile.outputs, 0.7)
+    finally:
+        a.close()
+        b.close()
+
+
+@pytest.mark.parametrize("damage", ["truncated", "altered"])
+def test_damaged_serialized_state_is_rejected(path, profile, damage):
+    a = fresh(path, profile, "dmg_src")
+    b = fresh(path, profile, "dmg_dst")
+    try:
+        run_steps(a, drive(profile, 100), 1e-3, profile.outputs)
+        state = a.fmu.getFMUState()
+        data = bytearray(a.fmu.serializeFMUState(state))
+        a.fmu.freeFMUState(state)
+        if damage == "truncated":
+            data = data[: len(data) // 2]
+        else:
+            data[len(data) // 2] ^= 0x01
+        assert_error_logged(b, lambda: b.fmu.deserializeFMUState(bytes(data)), "state")
+    finally:
+        a.close()
+        b.close()
+
+
+def reference_run(path, profile, tag, n=3000):
+    s = fresh(path, profile, tag)
+    try:
+        return run_steps(s, drive(profile, n), 1e-3, profile.outputs)
+    finally:
+        s.close()
+
+
+def test_two_live_instances_do_not_interfere(path, profile):
+    single = reference_run(path, profile, "single")
+    a = fresh(path, profile, "pair_a")
+    b = fresh(path, profile, "pair_b")
+    try:
+        rows_a, rows_b = [], []
+        for k, values in enumerate(drive(profile, 3000)):
+            for s, rows in ((a, rows_a), (b, rows_b)):
+                if values:
+                    s.set_real(**values)
+                s.fmu.doStep(k * 1e-3, 1e-3)
+                rows.append(tuple(s.get_real(*profile.outputs)))
+        assert rows_a == single
+        assert rows_b == single
+    finally:
+        a.close()
+        b.close()
+
+
+def test_instances_on_four_threads_match_a_single_run(path, profile):
+    single = reference_run(path, profile, "single_threaded")
+    results = {}
+
+    def worker(k):
+        results[k] = reference_run(path, profile, f"thread_{k}")
+
+    threads = [threading.Thread(target=worker, args=(k,)) for k in range(4)]
+    for th in threads:
+        th.start()
+    for th in threads:
+        th.join()
+    assert [results[k] == single for k in range(4)] == [True] * 4
