@@ -4,7 +4,8 @@ use std::fmt;
 
 #[derive(Debug)]
 pub enum Error {
-    /// The declaration breaks an FMI 2.0 rule; every problem found is listed.
+    /// The declaration breaks an FMI 2.0 rule: the first problem the layer's check
+    /// (`fmi2::check`) finds, else every XML-specific problem (see [`crate::check`]).
     InvalidDeclaration {
         model: String,
         problems: Vec<String>,

@@ -1,6 +1,7 @@
 //! Writes a complete FMI 2.0 Co-Simulation modelDescription.xml from the one declaration a
-//! model makes (`fmi2::decl::ModelDecl`), after checking it against the FMI 2.0 rules,
-//! including those fmpy does not check.
+//! model makes (`fmi2::decl::ModelDecl`), after checking it with the FMI export layer's own
+//! declaration rules (`fmi2::check`, which also catch what fmpy does not) plus the few that
+//! only the XML needs (see [`check`]).
 //!
 //! ```
 //! use model_description::{Generation, model_description_xml, sample::FINGER_LIKE};

@@ -1,6 +1,7 @@
-//! The FMI 2.0 attribute vocabulary and the causality × variability × initial table
-//! (spec 2.2.7, the table after the definition of `initial`).
+//! The FMI 2.0 attribute vocabulary, and which variables `<InitialUnknowns>` lists. The
+//! causality × variability × initial table itself is the layer's ([`fmi2::check`]).
 
+use fmi2::check::effective_initial;
 use fmi2::decl::{Causality, Initial, VarType, Variability, Variable};
 
 pub fn causality_name(c: Causality) -> &'static str {
@@ -41,46 +42,6 @@ pub fn type_name(ty: &VarType) -> &'static str {
     }
 }
 
-/// The `initial` values allowed for a causality/variability pair, the default first.
-/// `None`: the pair itself is illegal. An empty slice: legal, but `initial` must be omitted
-/// (inputs and the independent variable).
-pub fn allowed_initials(c: Causality, v: Variability) -> Option<&'static [Initial]> {
-    use Causality as C;
-    use Initial::{Approx, Calculated, Exact};
-    use Variability as V;
-    match (c, v) {
-        (C::Parameter, V::Fixed | V::Tunable) => Some(&[Exact]),
-        (C::CalculatedParameter, V::Fixed | V::Tunable) => Some(&[Calculated, Approx]),
-        (C::Input, V::Discrete | V::Continuous) => Some(&[]),
-        (C::Output | C::Local, V::Constant) => Some(&[Exact]),
-        (C::Output | C::Local, V::Discrete | V::Continuous) => Some(&[Calculated, Exact, Approx]),
-        (C::Local, V::Fixed | V::Tunable) => Some(&[Calculated, Approx]),
-        (C::Independent, V::Continuous) => Some(&[]),
-        _ => None,
-    }
-}
-
-/// `initial` as an importer reads it: the declared value, else the table's default.
-pub fn effective_initial(var: &Variable) -> Option<Initial> {
-    var.initial.or_else(|| {
-        allowed_initials(var.causality, var.variability).and_then(|a| a.first().copied())
-    })
-}
-
-/// Whether `var` must carry a start value (spec 2.2.7, `start`).
-pub fn start_required(var: &Variable) -> bool {
-    var.causality == Causality::Input
-        || matches!(
-            effective_initial(var),
-            Some(Initial::Exact | Initial::Approx)
-        )
-}
-
-/// Whether `var` must not carry a start value.
-pub fn start_forbidden(var: &Variable) -> bool {
-    var.causality == Causality::Independent || effective_initial(var) == Some(Initial::Calculated)
-}
-
 /// Whether `var` is one of `<InitialUnknowns>` (spec 2.2.8; no `<Derivatives>` here, so no
 /// states): outputs with initial approx/calculated, and every calculated parameter.
 pub fn is_initial_unknown(var: &Variable) -> bool {
@@ -91,13 +52,5 @@ pub fn is_initial_unknown(var: &Variable) -> bool {
         ),
         Causality::CalculatedParameter => true,
         _ => false,
-    }
-}
-
-pub fn has_start(ty: &VarType) -> bool {
-    match ty {
-        VarType::Real { start, .. } => start.is_some(),
-        VarType::Integer { start, .. } => start.is_some(),
-        VarType::Boolean { start } => start.is_some(),
     }
 }

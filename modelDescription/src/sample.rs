@@ -39,10 +39,8 @@ const AMPERE: Unit = Unit {
     ..Unit::dimensionless("A")
 };
 
-const LOG_CATEGORIES: &[(&str, &str)] = &[
-    ("logEvents", "Events and parameter changes"),
-    ("logStatusError", "Calls that return fmi2Error or fmi2Fatal"),
-];
+/// The layer logs in every standard category, so its check requires them all.
+const LOG_CATEGORIES: &[(&str, &str)] = fmi2::STANDARD_LOG_CATEGORIES;
 
 const fn real(start: Option<f64>, unit: Option<&'static str>) -> VarType {
     VarType::Real {

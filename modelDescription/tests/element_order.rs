@@ -63,6 +63,8 @@ fn unit_holds_base_unit_first() {
 }
 
 /// Optional lists that would be empty are left out: the XSD wants at least one child.
+/// (`<LogCategories>` cannot be empty: the layer's check requires the standard categories,
+/// see `rejects::log_categories_the_layer_needs`.)
 #[test]
 fn empty_optional_lists_are_omitted() {
     let only_parameter = vec![Variable {
@@ -80,15 +82,13 @@ fn empty_optional_lists_are_omitted() {
         },
         dependencies: Dependencies::All,
     }];
-    let decl = fmi2::decl::ModelDecl {
-        log_categories: &[],
-        ..with_variables(&FINGER_LIKE, only_parameter)
-    };
+    let decl = with_variables(&FINGER_LIKE, only_parameter);
     let root = parse(&xml_of(&decl));
     assert_eq!(
         root.child_names(),
         [
             "CoSimulation",
+            "LogCategories",
             "DefaultExperiment",
             "ModelVariables",
             "ModelStructure"

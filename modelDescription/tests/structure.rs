@@ -83,7 +83,11 @@ fn log_categories_and_default_experiment() {
         .iter()
         .filter_map(|c| c.attr("name"))
         .collect();
-    assert_eq!(cats, ["logEvents", "logStatusError"]);
+    let expected: Vec<_> = fmi2::STANDARD_LOG_CATEGORIES
+        .iter()
+        .map(|(name, _)| *name)
+        .collect();
+    assert_eq!(cats, expected);
     let de = root.child("DefaultExperiment");
     assert_eq!(de.attr("startTime"), Some("0.0"));
     assert_eq!(de.attr("stopTime"), Some("20.0"));
