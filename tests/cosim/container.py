@@ -200,11 +200,7 @@ def simulate(path, stop_time=system.STOP_TIME, step_size=system.STEP_SIZE):
 def main():
     parser = argparse.ArgumentParser(description="Builds the three-FMU loop as an "
                                      "fmu-manipulation-toolbox container and runs it with fmpy.")
-    parser.add_argument("--dist", default="dist", help="folder with the three FMUs")
-    parser.add_argument("--out", default=os.path.join("out", "three_fmu_loop", "container"))
-    parser.add_argument("--phi-ref", type=float, default=system.PHI_REF_DEG)
-    parser.add_argument("--stop-time", type=float, default=system.STOP_TIME)
-    parser.add_argument("--step", type=float, default=system.STEP_SIZE)
+    system.add_run_arguments(parser, os.path.join("out", "three_fmu_loop", "container"))
     args = parser.parse_args()
     path = build(args.dist, args.out, args.phi_ref, args.step)
     result = simulate(path, args.stop_time, args.step)

@@ -305,11 +305,7 @@ def _libcosim_child(ssp_dir, stop_time, step_size, out):
 def main():
     parser = argparse.ArgumentParser(description="Writes the three-FMU loop as an .ssp, validates "
                                      "its SystemStructure.ssd and runs it with fmpy's simulate_ssp.")
-    parser.add_argument("--dist", default="dist", help="folder with the three FMUs")
-    parser.add_argument("--out", default=os.path.join("out", "three_fmu_loop", "sma_loop.ssp"))
-    parser.add_argument("--phi-ref", type=float, default=system.PHI_REF_DEG)
-    parser.add_argument("--stop-time", type=float, default=system.STOP_TIME)
-    parser.add_argument("--step", type=float, default=system.STEP_SIZE)
+    system.add_run_arguments(parser, os.path.join("out", "three_fmu_loop", "sma_loop.ssp"))
     args = parser.parse_args()
     path = write_ssp(args.out, args.dist, args.phi_ref, args.stop_time)
     errors = validation_errors(read_ssd_bytes(path))

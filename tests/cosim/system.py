@@ -86,3 +86,12 @@ def column(component, variable):
 
 
 RECORD_COLUMNS = tuple(column(c, v) for c, v in RECORD)
+
+
+def add_run_arguments(parser, out_default, out_help=None):
+    """The command-line options every runner of this system shares."""
+    parser.add_argument("--dist", default="dist", help="folder with the three FMUs")
+    parser.add_argument("--out", default=out_default, help=out_help)
+    parser.add_argument("--phi-ref", type=float, default=PHI_REF_DEG)
+    parser.add_argument("--stop-time", type=float, default=STOP_TIME)
+    parser.add_argument("--step", type=float, default=STEP_SIZE, help="communication step, s")

@@ -102,11 +102,7 @@ def main():
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("masters", nargs="*", metavar="MASTER",
                         help=f"any of {', '.join(MASTERS)} (default: all)")
-    parser.add_argument("--dist", default="dist", help="folder with the three FMUs")
-    parser.add_argument("--out", default=DEFAULT_OUT, help="folder for the .ssp and the container")
-    parser.add_argument("--phi-ref", type=float, default=system.PHI_REF_DEG)
-    parser.add_argument("--stop-time", type=float, default=system.STOP_TIME)
-    parser.add_argument("--step", type=float, default=system.STEP_SIZE, help="communication step, s")
+    system.add_run_arguments(parser, DEFAULT_OUT, "folder for the .ssp and the container")
     args = parser.parse_args()
     unknown = sorted(set(args.masters) - set(MASTERS))
     if unknown:
