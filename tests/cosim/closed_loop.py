@@ -86,7 +86,7 @@ def plot(path, results):
                   linestyle="--", linewidth=0.8)
     ax_phi.set_ylabel("angle below horizontal φ (deg)")
     ax_phi.invert_yaxis()
-    ax_phi.legend()
+    ax_phi.legend(loc="center right")
     ax_phi.set_title("SmaPid + SmaFinger, 0.4 s input delay (paper Figs. 8-11)")
     ax_t.set_ylabel("wire temperature (°C)\nsolid: command, dashed: delayed")
     ax_t.set_xlabel("time (s)")
