@@ -12,7 +12,7 @@ step() {
   local start=$SECONDS
   echo "== $*"
   "$@"
-  echo "== done in $((SECONDS - start)) s: $1"
+  echo "== done in $((SECONDS - start)) s: $*"
 }
 
 missing_system_packages() {
