@@ -79,7 +79,7 @@ unsafe fn shell<'a, M: Model>(c: fmi2Component) -> Option<&'a Shell<M>> {
     // offset 0 (`repr(C)`), so even a component of another FMU built with this layer is read
     // at a valid address and rejected by the tag.
     let shell = unsafe { &*(c as *const Shell<M>) };
-    (shell.alive.load(Ordering::Relaxed) == tag::<M>()).then_some(shell)
+    (shell.alive.load(Ordering::Relaxed) == const { tag::<M>() }).then_some(shell)
 }
 
 fn panic_text(payload: &(dyn Any + Send)) -> &str {
