@@ -17,23 +17,50 @@ pub struct Fmu {
 }
 
 const FINGER_ASSUMPTIONS: &str = "\
-The single-degree-of-freedom link of the paper's haptic finger, moved by SMA wires whose \
-temperature T_wire is the input. The wire responds to its temperature after the transport \
-delay `delay`. The angle phi is measured below the horizontal, positive down.
+The single-degree-of-freedom link of the paper's haptic finger (mass M, length l, pivoted at \
+one end) lifted against gravity by n_wires SMA tendons acting in parallel at moment arm delta. \
+The wire stress follows Hooke's law with martensite-fraction-mixed modulus and expansion and a \
+transformation strain; the martensite fraction xi follows Tanaka's exponential kinetics with \
+hysteresis (a play-type rule: xi holds inside the loop, so partial cycles give continuous minor \
+loops). The tendon strain is tied to the link angle. The link obeys eq. 7 of the paper with its \
+inertia kept and viscous joint damping zeta added (quasi_static = true drops the inertia, as \
+the paper does for its open loop).
 
-Every modelling choice and every correction to the paper is documented in docs/model.md \
-of the sma-fmu sources.";
+The wire sees T_wire after the transport delay `delay` (0.4 s, the paper's stand-in for heat \
+transfer; set it to 0 when SmaWireThermal provides T_wire). Before the start time the wire was \
+at T_wire0. The angle phi is measured below the horizontal, positive down. phi0 is the angle \
+of the cold, fully martensitic wire at T_phi0; it sets the wire's pre-strain: 20 deg at 33 degC \
+reproduces the paper's open loop (20 -> 5 deg), 32 deg at 23 degC its closed-loop start.
+
+Default parameters are the calibrated set (transformation temperatures fitted to the paper's \
+Table I; wire 2 x 0.1 mm, 0.276 m). Every modelling choice and every correction to the paper is \
+documented in docs/model.md of the sma-fmu sources.";
 
 const PID_ASSUMPTIONS: &str = "\
-A sampled PID acting on e = phi - phi_ref (in rad), with a filtered derivative on the \
-measurement (no derivative kick on reference steps) and conditional-integration \
-anti-windup. Its output is a wire-temperature command held between its limits; samples \
-fall on a fixed grid independent of the master's communication steps. Gains are tuned by \
-LQR via LMIs (sma-tune).";
+A sampled PID (period sample_period, on a fixed grid independent of the master's \
+communication steps) acting on e = phi - phi_ref in rad, positive when the finger hangs too \
+low: T_cmd = T_ff(phi_ref) + Kp e + Ki integral(e) + D, where D is a first-order filtered \
+(T_filter) derivative of the measured angle, so reference steps give no derivative kick. The \
+command is clamped to [T_min, T_max]; the integral holds while the command sits at a limit \
+and the error pushes further into it (anti-windup). With feedforward = true, T_ff is the \
+inverse of the finger's open-loop angle-vs-temperature map at the paper's Table I heating \
+points (the pre-compensator of Fig. 7); otherwise 0.
+
+Default gains come from LQR posed as the LMIs (15)-(17) of the paper, solved with Clarabel \
+(sma-tune) at the 70.25 degC heating operating point. The controller memory (integral, \
+filter, previous measurement, sample grid) is part of the FMU state.";
 
 const THERMAL_ASSUMPTIONS: &str = "\
-A lumped (single-temperature) model of the SMA wire: Joule heating against convection to \
-the ambient air. Its output is the wire temperature that drives SmaFinger's T_wire.";
+A lumped (single-temperature) heat balance of one SMA wire of diameter d_wire and length \
+L_wire: Joule heating i^2 R against natural convection h_conv to air at T_ambient, with heat \
+capacity density * heat_capacity (plus the latent heat of transformation when latent_heat_on). \
+Resistivity is constant. With constant current and no latent heat the step is the exact \
+exponential solution (time constant density c d / (4 h), about 1 s for 0.1 mm in still air).
+
+driver = false: the input `current` drives the wire. driver = true: an ideal current source \
+limited to [0, i_max] tracks the input T_cmd with time constant tau_drive (heating only; \
+cooling is passive), so SmaPid's temperature command can drive the wire: \
+SmaPid.T_cmd -> T_cmd, T_wire -> SmaFinger.T_wire (with SmaFinger.delay = 0).";
 
 pub fn fmus() -> [Fmu; 3] {
     let (finger, finger_guid) = (&sma_models::finger::DECL, &sma_models::finger::GUID);
