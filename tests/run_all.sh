@@ -5,7 +5,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-SYSTEM_PACKAGES=(libopenblas-dev libtbb12 binutils)
+# libclang: bindgen, run by the fmi-sys build script (dev-dependency of fmi2 and, via `fmi`, of
+# packaging); libclang1-14 alone lacks stddef.h, libclang-common-14-dev provides it.
+SYSTEM_PACKAGES=(libopenblas-dev libtbb12 binutils libclang1-14 libclang-common-14-dev)
 
 # Prints a step's name, runs it, prints how long it took.
 step() {
