@@ -399,19 +399,10 @@ impl Kind for f64 {
         if !value.is_finite() {
             return Err(format!("{value} is not a finite number"));
         }
-        if let VarType::Real { min, max, .. } = ty {
-            if let Some(min) = min
-                && value < *min
-            {
-                return Err(format!("{value} is below min = {min}"));
-            }
-            if let Some(max) = max
-                && value > *max
-            {
-                return Err(format!("{value} is above max = {max}"));
-            }
+        match ty {
+            VarType::Real { min, max, .. } => within(value, *min, *max),
+            _ => Ok(()),
         }
-        Ok(())
     }
 }
 
@@ -434,20 +425,30 @@ impl Kind for i32 {
         vars.set_integer(vr, value)
     }
     fn check_value(ty: &VarType, value: i32) -> Result<(), String> {
-        if let VarType::Integer { min, max, .. } = ty {
-            if let Some(min) = min
-                && value < *min
-            {
-                return Err(format!("{value} is below min = {min}"));
-            }
-            if let Some(max) = max
-                && value > *max
-            {
-                return Err(format!("{value} is above max = {max}"));
-            }
+        match ty {
+            VarType::Integer { min, max, .. } => within(value, *min, *max),
+            _ => Ok(()),
         }
-        Ok(())
     }
+}
+
+/// `value` against a declared range (either bound may be absent).
+fn within<T: PartialOrd + std::fmt::Display>(
+    value: T,
+    min: Option<T>,
+    max: Option<T>,
+) -> Result<(), String> {
+    if let Some(min) = min
+        && value < min
+    {
+        return Err(format!("{value} is below min = {min}"));
+    }
+    if let Some(max) = max
+        && value > max
+    {
+        return Err(format!("{value} is above max = {max}"));
+    }
+    Ok(())
 }
 
 impl Kind for bool {

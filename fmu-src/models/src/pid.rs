@@ -99,20 +99,21 @@ pub struct PidController {
     map: FeedForward,
 }
 
-impl PidController {
-    fn feedforward(&self, v: &PidVars) -> f64 {
-        if v.feedforward {
-            self.map.temperature_for(v.phi_ref)
-        } else {
-            0.0
-        }
+/// The feed-forward temperature, degC (0 when feed-forward is off).
+fn feedforward(map: &FeedForward, v: &PidVars) -> f64 {
+    if v.feedforward {
+        map.temperature_for(v.phi_ref)
+    } else {
+        0.0
     }
+}
 
+impl PidController {
     fn inputs(&self, v: &PidVars) -> PidInputs {
         PidInputs {
             phi_ref_deg: v.phi_ref,
             phi_deg: v.phi,
-            feedforward: self.feedforward(v),
+            feedforward: feedforward(&self.map, v),
         }
     }
 }
@@ -127,11 +128,7 @@ impl Model for PidController {
         let params = pid_params(vars);
         // Until the first sample the command is what that sample will ask for with an empty
         // integral: feed-forward plus the proportional term.
-        let t_ff = if vars.feedforward {
-            map.temperature_for(vars.phi_ref)
-        } else {
-            0.0
-        };
+        let t_ff = feedforward(&map, vars);
         let error = (vars.phi - vars.phi_ref).to_radians();
         let initial = t_ff + params.kp * error;
         let pid = Pid::new(params, start_time, initial).map_err(|e| e.to_string())?;
