@@ -1,7 +1,7 @@
-//! Writes a complete FMI 2.0 Co-Simulation modelDescription.xml from the one declaration a
-//! model makes (`fmi2::decl::ModelDecl`), after checking it with the FMI export layer's own
-//! declaration rules (`fmi2::check`, which also catch what fmpy does not) plus the few that
-//! only the XML needs (see [`check`]).
+//! Writes a complete FMI 2.0 Co-Simulation modelDescription.xml (and, in [`fmi3`], the FMI 3.0
+//! one) from the one declaration a model makes (`fmi2::decl::ModelDecl`), after checking it
+//! with the FMI export layer's own declaration rules (`fmi2::check`, which also catch what
+//! fmpy does not) plus the few that only the XML needs (see [`check`]).
 //!
 //! ```
 //! use model_description::{Generation, model_description_xml, sample::FINGER_LIKE};
@@ -14,6 +14,7 @@
 mod check;
 mod datetime;
 mod error;
+pub mod fmi3;
 mod generation;
 mod number;
 pub mod rules;

@@ -8,6 +8,40 @@ use model_description::rules::{causality_name, type_name, variability_name};
 /// The page: what the model is, its variables, its default experiment and its assumptions
 /// (`assumptions`: paragraphs separated by blank lines, plain text).
 pub fn index_html(decl: &ModelDecl, guid: &str, assumptions: &str) -> String {
+    let intro = format!(
+        "<p>FMI 2.0 Co-Simulation FMU <code>{}</code>, version {}, GUID <code>{}</code>.</p>",
+        escape(decl.model_identifier),
+        escape(decl.version),
+        escape(guid)
+    );
+    page(decl, &intro, type_name, assumptions)
+}
+
+/// The page of the FMI 3.0 twin: the same, with the FMI 3.0 type names and the
+/// instantiation token.
+pub fn index_html_fmi3(decl: &ModelDecl, token: &str, assumptions: &str) -> String {
+    let intro = format!(
+        "<p>FMI 3.0 Co-Simulation FMU <code>{}</code>, version {}, instantiationToken \
+         <code>{}</code>. Built from the same declaration and model code as its FMI 2.0 twin; \
+         FMI 3.0 adds the independent variable <code>time</code>.</p>",
+        escape(decl.model_identifier),
+        escape(decl.version),
+        escape(token)
+    );
+    page(
+        decl,
+        &intro,
+        model_description::fmi3::element_name,
+        assumptions,
+    )
+}
+
+fn page(
+    decl: &ModelDecl,
+    intro: &str,
+    type_name: fn(&VarType) -> &'static str,
+    assumptions: &str,
+) -> String {
     let mut h = String::new();
     let title = escape(decl.model_name);
     let _ = write!(
@@ -18,14 +52,8 @@ pub fn index_html(decl: &ModelDecl, guid: &str, assumptions: &str) -> String {
          text-align:left}}</style>\n</head>\n<body>\n<h1>{title}</h1>\n"
     );
     let _ = writeln!(h, "<p>{}</p>", escape(decl.description));
-    let _ = writeln!(
-        h,
-        "<p>FMI 2.0 Co-Simulation FMU <code>{}</code>, version {}, GUID <code>{}</code>.</p>",
-        escape(decl.model_identifier),
-        escape(decl.version),
-        escape(guid)
-    );
-    h.push_str(&variables_table(decl.variables));
+    let _ = writeln!(h, "{intro}");
+    h.push_str(&variables_table(decl.variables, type_name));
     h.push_str(&default_experiment(decl));
     h.push_str("<h2>Assumptions</h2>\n");
     h.push_str(&paragraphs(assumptions));
@@ -33,7 +61,7 @@ pub fn index_html(decl: &ModelDecl, guid: &str, assumptions: &str) -> String {
     h
 }
 
-fn variables_table(vars: &[Variable]) -> String {
+fn variables_table(vars: &[Variable], type_name: fn(&VarType) -> &'static str) -> String {
     let mut t = String::from(
         "<h2>Variables</h2>\n<table>\n<tr><th>Name</th><th>Causality</th><th>Variability</th>\
          <th>Type</th><th>Unit</th><th>Start</th><th>Description</th></tr>\n",

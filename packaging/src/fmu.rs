@@ -1,5 +1,6 @@
-//! Writes one `.fmu`: modelDescription.xml, binaries/linux64/<modelIdentifier>.so and
-//! documentation/index.html, deflated, with Unix modes and reproducible timestamps.
+//! Writes one `.fmu`: modelDescription.xml, binaries/linux64/<modelIdentifier>.so (FMI 3.0:
+//! binaries/x86_64-linux/) and documentation/index.html, deflated, with Unix modes and
+//! reproducible timestamps.
 
 use std::fs::File;
 use std::io::Write as _;
@@ -11,7 +12,7 @@ use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, DateTime, ZipWriter};
 
 use crate::binary::read_verified_library;
-use crate::docs::index_html;
+use crate::docs::{index_html, index_html_fmi3};
 use crate::error::Error;
 
 /// One file inside the archive.
@@ -71,6 +72,45 @@ pub fn write_fmu_at(
         },
     ];
     write_zip_atomically(out, &entries, zip_time(generation))
+}
+
+/// The FMI 3.0 twin of [`write_fmu_at`]: the FMI 3.0 XML, `binaries/x86_64-linux/<id>.so`
+/// (checked to contain the instantiation token, which is the GUID string) and the FMI 3.0
+/// documentation page.
+pub fn write_fmu3_at(
+    decl: &ModelDecl,
+    guid: &[u8; 39],
+    so_path: &Path,
+    doc_extra: &str,
+    out: &Path,
+    generation: &Generation,
+) -> Result<(), Error> {
+    let token = verified_guid(decl, guid)?;
+    let xml = model_description::fmi3::model_description_xml(decl, token, generation)?;
+    let library = read_verified_library(so_path, decl.model_identifier, token)?;
+    let entries = [
+        Entry {
+            path: "modelDescription.xml".into(),
+            bytes: xml.into_bytes(),
+            mode: 0o644,
+        },
+        Entry {
+            path: library_path_fmi3(decl),
+            bytes: library,
+            mode: 0o755,
+        },
+        Entry {
+            path: "documentation/index.html".into(),
+            bytes: index_html_fmi3(decl, token, doc_extra).into_bytes(),
+            mode: 0o644,
+        },
+    ];
+    write_zip_atomically(out, &entries, zip_time(generation))
+}
+
+/// Where FMI 3.0 masters look for the Linux x86_64 binary (FMI 3.0 §2.5.1.4: `<arch>-<os>`).
+pub fn library_path_fmi3(decl: &ModelDecl) -> String {
+    format!("binaries/x86_64-linux/{}.so", decl.model_identifier)
 }
 
 /// Where FMI 2.0 masters look for the Linux x86_64 binary: no `lib` prefix, the stem is the

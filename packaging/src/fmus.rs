@@ -9,6 +9,8 @@ use fmi2::decl::ModelDecl;
 pub struct Fmu {
     /// cargo package of the FMU's cdylib crate
     pub package: &'static str,
+    /// cargo package of its FMI 3.0 twin (`fmu-src/fmi3-fmus/`), the same model and declaration
+    pub package_fmi3: &'static str,
     pub decl: &'static ModelDecl,
     /// `fmi2::decl::guid(decl)`, as compiled into the library
     pub guid: &'static [u8; 39],
@@ -69,18 +71,21 @@ pub fn fmus() -> [Fmu; 3] {
     [
         Fmu {
             package: "sma-finger",
+            package_fmi3: "sma-finger-fmi3",
             decl: finger,
             guid: finger_guid,
             assumptions: FINGER_ASSUMPTIONS,
         },
         Fmu {
             package: "sma-pid",
+            package_fmi3: "sma-pid-fmi3",
             decl: pid,
             guid: pid_guid,
             assumptions: PID_ASSUMPTIONS,
         },
         Fmu {
             package: "sma-wire-thermal",
+            package_fmi3: "sma-wire-thermal-fmi3",
             decl: thermal,
             guid: thermal_guid,
             assumptions: THERMAL_ASSUMPTIONS,
@@ -102,9 +107,11 @@ mod tests {
         ];
         for (fmu, (package, id)) in fmus.iter().zip(expected) {
             assert_eq!(fmu.package, package);
+            assert_eq!(fmu.package_fmi3, format!("{package}-fmi3"));
             assert_eq!(fmu.decl.model_identifier, id);
             assert_eq!(*fmu.guid, fmi2::decl::guid(fmu.decl), "{id}");
             model_description::check(fmu.decl).unwrap_or_else(|e| panic!("{e}"));
+            fmi3::decl3::check_declaration(fmu.decl).unwrap_or_else(|e| panic!("{id}: {e}"));
         }
     }
 }

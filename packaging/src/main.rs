@@ -1,7 +1,7 @@
 //! `cargo run --release -p packaging`: builds every FMU of the table in `fmus.rs` into
-//! dist/, prints the physics open-loop table and the Table I comparison, then runs the
-//! closed-loop demo (out/closed_loop/). `--no-demo` stops after the tables (the tests use it:
-//! they run the closed loop themselves).
+//! dist/ (FMI 2.0) and dist/fmi3/ (their FMI 3.0 twins), prints the physics open-loop table
+//! and the Table I comparison, then runs the closed-loop demo (out/closed_loop/). `--no-demo`
+//! stops after the tables (the tests use it: they run the closed loop themselves).
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -9,7 +9,7 @@ use std::process::ExitCode;
 use model_description::Generation;
 use packaging::Error;
 use packaging::cargo::Workspace;
-use packaging::fmu::write_fmu_at;
+use packaging::fmu::{write_fmu_at, write_fmu3_at};
 use packaging::fmus::{Fmu, fmus};
 
 fn main() -> ExitCode {
@@ -36,6 +36,17 @@ fn run() -> Result<(), Error> {
     }
     remove_stale_fmus(&dist, &written)?;
 
+    // The FMI 3.0 twins, from the same declarations and model code.
+    let dist3 = dist.join("fmi3");
+    std::fs::create_dir_all(&dist3).map_err(Error::io(format!("creating {}", dist3.display())))?;
+    let mut written3 = Vec::new();
+    for fmu in fmus() {
+        let out = package_fmi3(&workspace, &fmu, &dist3, &generation)?;
+        println!("wrote {}", describe(&out)?);
+        written3.push(out);
+    }
+    remove_stale_fmus(&dist3, &written3)?;
+
     print!("\n{}", packaging::report::physics_report());
 
     if std::env::args().skip(1).any(|a| a == "--no-demo") {
@@ -59,6 +70,20 @@ fn package(
     let so = workspace.release_library(fmu.package)?;
     let out = dist.join(format!("{}.fmu", fmu.decl.model_identifier));
     write_fmu_at(fmu.decl, fmu.guid, &so, fmu.assumptions, &out, generation)?;
+    Ok(out)
+}
+
+/// Builds `fmu`'s FMI 3.0 crate and writes `dist/fmi3/<modelIdentifier>.fmu`.
+fn package_fmi3(
+    workspace: &Workspace,
+    fmu: &Fmu,
+    dist3: &Path,
+    generation: &Generation,
+) -> Result<PathBuf, Error> {
+    workspace.build_release(fmu.package_fmi3)?;
+    let so = workspace.release_library(fmu.package_fmi3)?;
+    let out = dist3.join(format!("{}.fmu", fmu.decl.model_identifier));
+    write_fmu3_at(fmu.decl, fmu.guid, &so, fmu.assumptions, &out, generation)?;
     Ok(out)
 }
 

@@ -202,7 +202,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2Get{Real,Integer,Boolean}`: `out[i]` = value of `vrs[i]` (same length).
-    pub(crate) fn get<K: Kind>(&mut self, vrs: &[u32], out: &mut [K::C]) -> Answer {
+    pub fn get<K: Kind>(&mut self, vrs: &[u32], out: &mut [K::C]) -> Answer {
         if self.state == State::InitializationMode && !vrs.is_empty() {
             // Outputs are only known once the model has seen the values set so far.
             self.build_model()?;
@@ -220,7 +220,7 @@ impl<M: Model> Instance<M> {
     /// type, settable now, finite, within min/max) before any is stored; tunable parameters
     /// set at a communication point are offered to [`Model::tunables_changed`], and all
     /// values of the call are restored if it refuses them.
-    pub(crate) fn set<K: Kind>(&mut self, vrs: &[u32], values: &[K::C], log: &Logger) -> Answer {
+    pub fn set<K: Kind>(&mut self, vrs: &[u32], values: &[K::C], log: &Logger) -> Answer {
         let mut tunables = false;
         for (vr, c) in vrs.iter().zip(values) {
             let Some(var) = self.variable(*vr).filter(|v| K::is(&v.ty)) else {
@@ -365,7 +365,7 @@ fn type_name(ty: &VarType) -> &'static str {
 }
 
 /// A base type as the C API passes it (`C`) and as the variables struct holds it.
-pub(crate) trait Kind: Copy {
+pub trait Kind: Copy {
     type C: Copy;
     const NAME: &'static str;
     fn from_c(c: Self::C) -> Self;

@@ -1,0 +1,784 @@
+//! The C boundary of the FMI 3.0 skin: each function [`crate::export_fmu3!`] exports forwards
+//! to one generic function here. They null-check and convert the master's pointers, check the
+//! call against the FMI 3.0 state machine, run the fmi2 core's safe `Instance` method under
+//! `catch_unwind`, and map the outcome: `Err` → logged fmi3Error (instance → Error) or
+//! fmi3Discard; a panic → logged fmi3Fatal (instance → Fatal), never an abort.
+//!
+//! An instance is a `Box<Shell<M>>` whose address is the `fmi3Instance`; no global state.
+
+use std::any::Any;
+use std::cell::UnsafeCell;
+use std::ffi::{CStr, c_char};
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+
+use fmi2::instance::{Answer, Failure, Instance};
+use fmi2::logging::{LogCategory, Status};
+use fmi2::model::Model;
+
+use crate::abi::*;
+use crate::decl3::{TIME_NAME, TIME_VR, instantiation_token};
+use crate::logger::Logger;
+use crate::state::{Allowed, State};
+
+/// The FMI 3.0 state and the fmi2 core instance it drives.
+pub struct Inner<M: Model> {
+    pub state: State,
+    pub inst: Instance<M>,
+}
+
+/// What an `fmi3Instance` points to.
+#[repr(C)]
+pub struct Shell<M: Model> {
+    /// [`tag::<M>`] while alive, 0 once freed (at offset 0, see [`shell`])
+    alive: AtomicU64,
+    /// set for the duration of a call: a second thread on the same instance gets an error
+    busy: AtomicBool,
+    log: Logger,
+    /// The core logs its life-cycle events to an FMI 2.0 logger; it has no callback here, so
+    /// they are dropped (phase 2: one logging sink shared by both skins).
+    core_log: fmi2::logging::Logger,
+    inner: UnsafeCell<Inner<M>>,
+}
+
+// SAFETY: `inner` is only accessed by the thread that holds `busy` (see `Busy`); the loggers'
+// mutable parts are atomic and their environment pointers are never dereferenced by the FMU.
+unsafe impl<M: Model> Sync for Shell<M> {}
+// SAFETY: all fields are owned data (`Instance<M>` is Send); see above for the pointers.
+unsafe impl<M: Model> Send for Shell<M> {}
+
+/// A per-model constant stored in each live shell; differs from the FMI 2.0 layer's tag, so
+/// an `fmi2Component` of the same model is not taken for an FMI 3.0 instance.
+const fn tag<M: Model>() -> u64 {
+    let mut h: u64 = 0x6a09_e667_f3bc_c908;
+    let mut i = 0;
+    while i < M::GUID.len() {
+        h = (h ^ M::GUID[i] as u64).wrapping_mul(0x0000_0100_0000_01b3);
+        i += 1;
+    }
+    h | 1
+}
+
+/// Exclusive use of one instance for the duration of a call.
+struct Busy<'a>(&'a AtomicBool);
+
+impl Drop for Busy<'_> {
+    fn drop(&mut self) {
+        self.0.store(false, Ordering::Release);
+    }
+}
+
+impl<M: Model> Shell<M> {
+    fn enter(&self) -> Option<Busy<'_>> {
+        self.busy
+            .compare_exchange(false, true, Ordering::Acquire, Ordering::Relaxed)
+            .ok()
+            .map(|_| Busy(&self.busy))
+    }
+}
+
+/// The shell behind `c`, if `c` is a live instance of this model.
+///
+/// # Safety
+/// `c` is NULL or a value returned by [`instantiate_co_simulation::<M>`] (the master passes
+/// back what it got) that FreeInstance has not freed.
+unsafe fn shell<'a, M: Model>(c: fmi3Instance) -> Option<&'a Shell<M>> {
+    if c.is_null() {
+        return None;
+    }
+    // SAFETY: per this function's contract `c` points to a live `Shell<M>`; `alive` is at
+    // offset 0 (`repr(C)`), so a shell of another model is read at a valid address and
+    // rejected by the tag.
+    let shell = unsafe { &*(c as *const Shell<M>) };
+    (shell.alive.load(Ordering::Relaxed) == const { tag::<M>() }).then_some(shell)
+}
+
+fn panic_text(payload: &(dyn Any + Send)) -> &str {
+    if let Some(s) = payload.downcast_ref::<&str>() {
+        s
+    } else if let Some(s) = payload.downcast_ref::<String>() {
+        s
+    } else {
+        "(no message)"
+    }
+}
+
+/// Runs `body` on the instance of `shell` (from [`shell`]) with every check and mapping of
+/// this module.
+fn call<M: Model>(
+    shell: Option<&Shell<M>>,
+    func: &'static str,
+    allowed: Allowed,
+    body: impl FnOnce(&mut Inner<M>, &Shell<M>) -> Answer,
+) -> fmi3Status {
+    let Some(shell) = shell else {
+        // NULL or not ours: there is no logger to tell.
+        return fmi3Error;
+    };
+    let Some(_busy) = shell.enter() else {
+        shell.log.error(&format!(
+            "{func}: called while another call on this instance is running; an instance must not be used by two threads at once"
+        ));
+        return fmi3Error;
+    };
+    // SAFETY: `_busy` is held until this function returns, so this is the only reference to
+    // the instance (other calls fail `enter` above).
+    let inner = unsafe { &mut *shell.inner.get() };
+    let outcome = catch_unwind(AssertUnwindSafe(|| {
+        if !allowed.contains(inner.state) {
+            return Err(Failure::error(format!(
+                "Illegal call sequence: not allowed in state {} (allowed in: {})",
+                inner.state.name(),
+                allowed.names().join(", ")
+            )));
+        }
+        body(inner, shell)
+    }));
+    match outcome {
+        Ok(Ok(())) => fmi3OK,
+        Ok(Err(failure)) if failure.status == Status::Discard => {
+            shell
+                .log
+                .log_with(Status::Discard, LogCategory::StatusDiscard, || {
+                    format!("{func}: {}", failure.message)
+                });
+            fmi3Discard
+        }
+        Ok(Err(failure)) => {
+            shell.log.error(&format!("{func}: {}", failure.message));
+            if inner.state != State::Fatal {
+                inner.state = State::Error;
+            }
+            fmi3Error
+        }
+        Err(payload) => {
+            inner.state = State::Fatal;
+            shell.log.fatal(&format!(
+                "{func}: the model panicked ({}); this instance can only be freed",
+                panic_text(payload.as_ref())
+            ));
+            fmi3Fatal
+        }
+    }
+}
+
+fn check_array<T>(p: *const T, n: usize, what: &str) -> Answer {
+    if p.is_null() {
+        return Err(Failure::error(format!(
+            "{what} is NULL, but its length is {n}"
+        )));
+    }
+    if !p.is_aligned() {
+        return Err(Failure::error(format!(
+            "{what} is not aligned for its type"
+        )));
+    }
+    if n > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
+        return Err(Failure::error(format!(
+            "{what} has an impossible length {n}"
+        )));
+    }
+    Ok(())
+}
+
+/// `n` elements at `p`, or an error naming the argument.
+///
+/// # Safety
+/// If `n > 0` and `p` is non-NULL, `p` points to `n` initialized `T` valid for `'a`.
+unsafe fn slice_in<'a, T>(p: *const T, n: usize, what: &str) -> Answer<&'a [T]> {
+    if n == 0 {
+        return Ok(&[]);
+    }
+    check_array(p, n, what)?;
+    // SAFETY: non-NULL, aligned, length in range, and valid per this function's contract.
+    Ok(unsafe { std::slice::from_raw_parts(p, n) })
+}
+
+/// As [`slice_in`], for an output array.
+///
+/// # Safety
+/// If `n > 0` and `p` is non-NULL, `p` points to `n` writable `T` valid for `'a` that nothing
+/// else references during the call.
+unsafe fn slice_out<'a, T>(p: *mut T, n: usize, what: &str) -> Answer<&'a mut [T]> {
+    if n == 0 {
+        return Ok(&mut []);
+    }
+    check_array(p, n, what)?;
+    // SAFETY: as for `slice_in`; the master does not alias an output array.
+    Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
+}
+
+/// A C string argument, NULL → `None`.
+///
+/// # Safety
+/// `p` is NULL or a NUL-terminated string valid for `'a`.
+unsafe fn c_str<'a>(p: *const c_char) -> Option<&'a CStr> {
+    // SAFETY: per this function's contract.
+    (!p.is_null()).then(|| unsafe { CStr::from_ptr(p) })
+}
+
+/// The models have only scalar variables, so each value reference has exactly one value.
+fn check_n_values(n_values: usize, nvr: usize) -> Answer {
+    if n_values == nvr {
+        Ok(())
+    } else {
+        Err(Failure::error(format!(
+            "nValues = {n_values}, but every variable of this FMU is a scalar, so it must equal nValueReferences = {nvr}"
+        )))
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// Functions without an instance
+
+pub fn get_version() -> *const c_char {
+    fmi3Version.as_ptr()
+}
+
+/// `fmi3InstantiateCoSimulation`. On any failure: logged (if there is a callback) and NULL.
+///
+/// # Safety
+/// FMI 3.0 §2.3.1: the strings are NULL or NUL-terminated, `required` is NULL or points to
+/// `n_required` value references; all are valid for this call only, so nothing is kept but
+/// copies, the callback and the environment.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn instantiate_co_simulation<M: Model>(
+    instance_name: fmi3String,
+    token: fmi3String,
+    _resource_path: fmi3String,
+    _visible: fmi3Boolean,
+    logging_on: fmi3Boolean,
+    event_mode_used: fmi3Boolean,
+    _early_return_allowed: fmi3Boolean,
+    _required: *const fmi3ValueReference,
+    n_required: usize,
+    env: fmi3InstanceEnvironment,
+    log_message: fmi3LogMessageCallback,
+    _intermediate_update: fmi3IntermediateUpdateCallback,
+) -> fmi3Instance {
+    // SAFETY: NULL or NUL-terminated strings valid during this call (contract).
+    let (name, token) = unsafe { (c_str(instance_name), c_str(token)) };
+    let log = Logger::new(log_message, env, M::DECL.log_categories, logging_on);
+    let core_log = fmi2::logging::Logger::new(
+        None,
+        name.map(CStr::to_owned).unwrap_or_default(),
+        M::DECL.log_categories,
+        false,
+    );
+    let outcome = catch_unwind(AssertUnwindSafe(|| -> Result<Instance<M>, String> {
+        if name.is_none_or(|n| n.is_empty()) {
+            return Err("Missing instance name.".into());
+        }
+        let expected = instantiation_token::<M>();
+        match token {
+            None => {
+                return Err(format!(
+                    "Wrong instantiationToken: none given, expected {expected}"
+                ));
+            }
+            Some(t) if t.to_bytes() != expected.as_bytes() => {
+                return Err(format!(
+                    "Wrong instantiationToken: got {}, expected {expected} (modelDescription.xml and binary differ)",
+                    t.to_string_lossy()
+                ));
+            }
+            Some(_) => {}
+        }
+        if event_mode_used {
+            return Err(
+                "eventModeUsed = true, but this FMU has hasEventMode=\"false\"".to_string(),
+            );
+        }
+        if n_required > 0 {
+            return Err(format!(
+                "{n_required} required intermediate variables given, but this FMU has providesIntermediateUpdate=\"false\""
+            ));
+        }
+        // The resource path (a directory path in FMI 3.0, not a URI) is not needed: none of
+        // the models reads resources.
+        Instance::new(None, &core_log)
+    }));
+    match outcome {
+        Ok(Ok(inst)) => {
+            log.event(|| "fmi3InstantiateCoSimulation: instantiated".to_string());
+            let shell = Box::new(Shell {
+                alive: AtomicU64::new(tag::<M>()),
+                busy: AtomicBool::new(false),
+                log,
+                core_log,
+                inner: UnsafeCell::new(Inner {
+                    state: State::Instantiated,
+                    inst,
+                }),
+            });
+            Box::into_raw(shell).cast()
+        }
+        Ok(Err(why)) => {
+            log.error(&format!("fmi3InstantiateCoSimulation: {why}"));
+            std::ptr::null_mut()
+        }
+        Err(payload) => {
+            log.fatal(&format!(
+                "fmi3InstantiateCoSimulation: panicked ({})",
+                panic_text(payload.as_ref())
+            ));
+            std::ptr::null_mut()
+        }
+    }
+}
+
+/// `fmi3InstantiateModelExchange` / `fmi3InstantiateScheduledExecution`: this FMU has only
+/// the Co-Simulation interface, so NULL, with the reason logged through `log_message`.
+pub fn instantiate_unsupported<M: Model>(
+    func: &str,
+    env: fmi3InstanceEnvironment,
+    log_message: fmi3LogMessageCallback,
+) -> fmi3Instance {
+    let log = Logger::new(log_message, env, M::DECL.log_categories, false);
+    log.error(&format!(
+        "{func}: not supported; this FMU implements only Co-Simulation (fmi3InstantiateCoSimulation)"
+    ));
+    std::ptr::null_mut()
+}
+
+/// `fmi3FreeInstance`: NULL (or an instance not of this FMU) is a no-op.
+///
+/// # Safety
+/// `c` is NULL or a live instance of this FMU; the master does not use it afterwards.
+pub unsafe fn free_instance<M: Model>(c: fmi3Instance) {
+    // SAFETY: this function has the same contract as the callee.
+    let Some(shell) = (unsafe { shell::<M>(c) }) else {
+        return;
+    };
+    match shell.enter() {
+        // Not released: the memory goes away below.
+        Some(busy) => std::mem::forget(busy),
+        None => {
+            shell.log.error(
+                "fmi3FreeInstance: called while another call on this instance is running; not freed",
+            );
+            return;
+        }
+    }
+    shell.alive.store(0, Ordering::Relaxed);
+    // SAFETY: `c` came from `Box::into_raw` in `instantiate_co_simulation::<M>` (checked by
+    // the tag), no other call is running (busy was taken), and `shell` is not used after.
+    let boxed = unsafe { Box::from_raw(c.cast::<Shell<M>>()) };
+    // A panicking Drop of the model must not abort the master either.
+    let _ = catch_unwind(AssertUnwindSafe(move || drop(boxed)));
+}
+
+// ---------------------------------------------------------------------------------------
+// Life cycle
+
+/// # Safety
+/// `c` as for every function here; `categories` is NULL or points to `n` C strings.
+pub unsafe fn set_debug_logging<M: Model>(
+    c: fmi3Instance,
+    logging_on: fmi3Boolean,
+    n: usize,
+    categories: *const fmi3String,
+) -> fmi3Status {
+    // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
+    let shell = unsafe { shell::<M>(c) };
+    call(
+        shell,
+        "fmi3SetDebugLogging",
+        Allowed::SET_DEBUG_LOGGING,
+        |_, shell| {
+            if n == 0 {
+                shell.log.set_all(logging_on);
+                return Ok(());
+            }
+            // SAFETY: `n` pointers at `categories` per the contract.
+            let names = unsafe { slice_in(categories, n, "categories[]") }?;
+            if names.iter().any(|p| p.is_null()) {
+                return Err(Failure::error("categories[] contains NULL"));
+            }
+            // SAFETY: each entry is a non-NULL NUL-terminated string (checked/contract).
+            let names = names
+                .iter()
+                .map(|p| unsafe { CStr::from_ptr(*p) }.to_bytes());
+            shell
+                .log
+                .set_categories(logging_on, names)
+                .map_err(Failure::error)
+        },
+    )
+}
+
+/// FMI 3.0 merges FMI 2.0's SetupExperiment into this call.
+///
+/// # Safety
+/// `c` is NULL or a live instance of this FMU.
+pub unsafe fn enter_initialization_mode<M: Model>(
+    c: fmi3Instance,
+    _tolerance_defined: fmi3Boolean,
+    _tolerance: fmi3Float64,
+    start_time: fmi3Float64,
+    stop_time_defined: fmi3Boolean,
+    stop_time: fmi3Float64,
+) -> fmi3Status {
+    let stop = stop_time_defined.then_some(stop_time);
+    // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
+    let shell = unsafe { shell::<M>(c) };
+    call(
+        shell,
+        "fmi3EnterInitializationMode",
+        Allowed::ENTER_INITIALIZATION_MODE,
+        |inner, _| {
+            inner.inst.setup_experiment(start_time, stop)?;
+            inner.inst.enter_initialization_mode()?;
+            inner.state = State::InitializationMode;
+            Ok(())
+        },
+    )
+}
+
+/// # Safety
+/// `c` is NULL or a live instance of this FMU.
+pub unsafe fn exit_initialization_mode<M: Model>(c: fmi3Instance) -> fmi3Status {
+    // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
+    let shell = unsafe { shell::<M>(c) };
+    call(
+        shell,
+        "fmi3ExitInitializationMode",
+        Allowed::EXIT_INITIALIZATION_MODE,
+        |inner, shell| {
+            inner.inst.exit_initialization_mode(&shell.core_log)?;
+            // No Event Mode: straight into Step Mode.
+            inner.state = State::StepMode;
+            Ok(())
+        },
+    )
+}
+
+/// # Safety
+/// `c` is NULL or a live instance of this FMU.
+pub unsafe fn terminate<M: Model>(c: fmi3Instance) -> fmi3Status {
+    // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
+    let shell = unsafe { shell::<M>(c) };
+    call(
+        shell,
+        "fmi3Terminate",
+        Allowed::TERMINATE,
+        |inner, shell| {
+            inner.inst.terminate(&shell.core_log)?;
+            inner.state = State::Terminated;
+            Ok(())
+        },
+    )
+}
+
+/// # Safety
+/// `c` is NULL or a live instance of this FMU.
+pub unsafe fn reset<M: Model>(c: fmi3Instance) -> fmi3Status {
+    // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
+    let shell = unsafe { shell::<M>(c) };
+    call(shell, "fmi3Reset", Allowed::RESET, |inner, shell| {
+        inner.inst.reset(&shell.core_log)?;
+        inner.state = State::Instantiated;
+        Ok(())
+    })
+}
+
+// ---------------------------------------------------------------------------------------
+// Variables
+
+/// # Safety
+/// `c` as for every function here; `vr` has `nvr` elements, `value` `n_values` (or NULL).
+pub unsafe fn get_float64<M: Model>(
+    c: fmi3Instance,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+    value: *mut fmi3Float64,
+    n_values: usize,
+) -> fmi3Status {
+    // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
+    let shell = unsafe { shell::<M>(c) };
+    call(shell, "fmi3GetFloat64", Allowed::GET, |inner, _| {
+        check_n_values(n_values, nvr)?;
+        // SAFETY: arrays of `nvr` elements per the contract.
+        let (vrs, out) = unsafe {
+            (
+                slice_in(vr, nvr, "valueReferences[]")?,
+                slice_out(value, nvr, "values[]")?,
+            )
+        };
+        if !vrs.contains(&TIME_VR) {
+            return inner.inst.get::<f64>(vrs, out);
+        }
+        for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
+            if *vr == TIME_VR {
+                *slot = inner.inst.time();
+            } else {
+                inner
+                    .inst
+                    .get::<f64>(std::slice::from_ref(vr), std::slice::from_mut(slot))?;
+            }
+        }
+        Ok(())
+    })
+}
+
+/// Why a set that names `time` failed (the core does not know the variable).
+fn time_not_settable(vrs: &[u32], failure: Failure) -> Failure {
+    if vrs.contains(&TIME_VR) {
+        Failure::error(format!(
+            "`{TIME_NAME}` (vr {TIME_VR}) is the independent variable; it cannot be set"
+        ))
+    } else {
+        failure
+    }
+}
+
+/// # Safety
+/// `c` as for every function here; `vr` has `nvr` elements, `value` `n_values` (or NULL).
+pub unsafe fn set_float64<M: Model>(
+    c: fmi3Instance,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+    value: *const fmi3Float64,
+    n_values: usize,
+) -> fmi3Status {
+    // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
+    let shell = unsafe { shell::<M>(c) };
+    call(shell, "fmi3SetFloat64", Allowed::SET, |inner, shell| {
+        check_n_values(n_values, nvr)?;
+        // SAFETY: arrays of `nvr` elements per the contract.
+        let (vrs, values) = unsafe {
+            (
+                slice_in(vr, nvr, "valueReferences[]")?,
+                slice_in(value, nvr, "values[]")?,
+            )
+        };
+        inner
+            .inst
+            .set::<f64>(vrs, values, &shell.core_log)
+            .map_err(|f| time_not_settable(vrs, f))
+    })
+}
+
+/// # Safety
+/// `c` as for every function here; `vr` has `nvr` elements, `value` `n_values` (or NULL).
+pub unsafe fn get_int32<M: Model>(
+    c: fmi3Instance,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+    value: *mut fmi3Int32,
+    n_values: usize,
+) -> fmi3Status {
+    // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
+    let shell = unsafe { shell::<M>(c) };
+    call(shell, "fmi3GetInt32", Allowed::GET, |inner, _| {
+        check_n_values(n_values, nvr)?;
+        // SAFETY: arrays of `nvr` elements per the contract.
+        let (vrs, out) = unsafe {
+            (
+                slice_in(vr, nvr, "valueReferences[]")?,
+                slice_out(value, nvr, "values[]")?,
+            )
+        };
+        inner.inst.get::<i32>(vrs, out)
+    })
+}
+
+/// # Safety
+/// `c` as for every function here; `vr` has `nvr` elements, `value` `n_values` (or NULL).
+pub unsafe fn set_int32<M: Model>(
+    c: fmi3Instance,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+    value: *const fmi3Int32,
+    n_values: usize,
+) -> fmi3Status {
+    // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
+    let shell = unsafe { shell::<M>(c) };
+    call(shell, "fmi3SetInt32", Allowed::SET, |inner, shell| {
+        check_n_values(n_values, nvr)?;
+        // SAFETY: arrays of `nvr` elements per the contract.
+        let (vrs, values) = unsafe {
+            (
+                slice_in(vr, nvr, "valueReferences[]")?,
+                slice_in(value, nvr, "values[]")?,
+            )
+        };
+        inner
+            .inst
+            .set::<i32>(vrs, values, &shell.core_log)
+            .map_err(|f| time_not_settable(vrs, f))
+    })
+}
+
+/// `fmi3Boolean` values are written as bytes 0/1 (the C `bool` representation).
+///
+/// # Safety
+/// `c` as for every function here; `vr` has `nvr` elements, `value` `n_values` (or NULL).
+pub unsafe fn get_boolean<M: Model>(
+    c: fmi3Instance,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+    value: *mut fmi3Boolean,
+    n_values: usize,
+) -> fmi3Status {
+    // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
+    let shell = unsafe { shell::<M>(c) };
+    call(shell, "fmi3GetBoolean", Allowed::GET, |inner, _| {
+        check_n_values(n_values, nvr)?;
+        // SAFETY: arrays of `nvr` elements per the contract; a `bool` is one byte.
+        let (vrs, out) = unsafe {
+            (
+                slice_in(vr, nvr, "valueReferences[]")?,
+                slice_out(value.cast::<u8>(), nvr, "values[]")?,
+            )
+        };
+        // The core speaks FMI 2.0's int booleans.
+        let mut ints = vec![0; nvr];
+        inner.inst.get::<bool>(vrs, &mut ints)?;
+        for (o, i) in out.iter_mut().zip(ints) {
+            *o = u8::from(i != 0);
+        }
+        Ok(())
+    })
+}
+
+/// Any non-zero byte is true: a master's malformed `bool` is read, never misinterpreted.
+///
+/// # Safety
+/// `c` as for every function here; `vr` has `nvr` elements, `value` `n_values` (or NULL).
+pub unsafe fn set_boolean<M: Model>(
+    c: fmi3Instance,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+    value: *const fmi3Boolean,
+    n_values: usize,
+) -> fmi3Status {
+    // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
+    let shell = unsafe { shell::<M>(c) };
+    call(shell, "fmi3SetBoolean", Allowed::SET, |inner, shell| {
+        check_n_values(n_values, nvr)?;
+        // SAFETY: arrays of `nvr` elements per the contract; read as bytes.
+        let (vrs, bytes) = unsafe {
+            (
+                slice_in(vr, nvr, "valueReferences[]")?,
+                slice_in(value.cast::<u8>(), nvr, "values[]")?,
+            )
+        };
+        let ints: Vec<i32> = bytes.iter().map(|b| i32::from(*b != 0)).collect();
+        inner
+            .inst
+            .set::<bool>(vrs, &ints, &shell.core_log)
+            .map_err(|f| time_not_settable(vrs, f))
+    })
+}
+
+/// Get/Set of a type the FMU has no variables of (Float32, Int8…UInt64, String, Binary,
+/// Clock): legal with no value references, an unknown-reference error otherwise. The
+/// values are never touched.
+///
+/// # Safety
+/// `c` as for every function here; `vr` is NULL or has `nvr` elements.
+pub unsafe fn no_variables<M: Model>(
+    c: fmi3Instance,
+    func: &'static str,
+    allowed: Allowed,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+    n_values: Option<usize>,
+    type_name: &'static str,
+) -> fmi3Status {
+    // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
+    let shell = unsafe { shell::<M>(c) };
+    call(shell, func, allowed, |_, _| {
+        if let Some(n) = n_values {
+            check_n_values(n, nvr)?;
+        }
+        // SAFETY: `nvr` elements per the contract.
+        let vrs = unsafe { slice_in(vr, nvr, "valueReferences[]") }?;
+        match vrs.first() {
+            None => Ok(()),
+            Some(vr) => Err(Failure::error(format!(
+                "unknown value reference {vr}: this FMU has no {type_name} variables"
+            ))),
+        }
+    })
+}
+
+// ---------------------------------------------------------------------------------------
+// Stepping
+
+/// `fmi3DoStep`: never returns early, never asks for event handling or termination;
+/// `lastSuccessfulTime` is the end of the step, or its start if the step failed.
+///
+/// # Safety
+/// `c` as for every function here; the four out-arguments are NULL or writable.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn do_step<M: Model>(
+    c: fmi3Instance,
+    tc: fmi3Float64,
+    h: fmi3Float64,
+    _no_set_prior: fmi3Boolean,
+    event_handling_needed: *mut fmi3Boolean,
+    terminate_simulation: *mut fmi3Boolean,
+    early_return: *mut fmi3Boolean,
+    last_successful_time: *mut fmi3Float64,
+) -> fmi3Status {
+    // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
+    let shell = unsafe { shell::<M>(c) };
+    call(shell, "fmi3DoStep", Allowed::DO_STEP, |inner, _| {
+        for (p, what) in [
+            (event_handling_needed, "eventHandlingNeeded"),
+            (terminate_simulation, "terminateSimulation"),
+            (early_return, "earlyReturn"),
+        ] {
+            if p.is_null() {
+                return Err(Failure::error(format!("{what} is NULL")));
+            }
+        }
+        if last_successful_time.is_null() {
+            return Err(Failure::error("lastSuccessfulTime is NULL"));
+        }
+        let result = inner.inst.do_step(tc, h);
+        // SAFETY: non-NULL (checked above) and writable per the contract; a bool written
+        // as `false` is the C `bool` 0.
+        unsafe {
+            event_handling_needed.write(false);
+            terminate_simulation.write(false);
+            early_return.write(false);
+            last_successful_time.write(inner.inst.time());
+        }
+        result
+    })
+}
+
+// ---------------------------------------------------------------------------------------
+// Capabilities the FMUs do not have (their flags in modelDescription.xml say so)
+
+/// Answers fmi3Error with "`func`: not supported by this FMU (`why`)"; reads no pointer but
+/// the instance.
+///
+/// # Safety
+/// `c` is NULL or a live instance of this FMU.
+pub unsafe fn unsupported<M: Model>(
+    c: fmi3Instance,
+    func: &'static str,
+    why: &'static str,
+) -> fmi3Status {
+    // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
+    let shell = unsafe { shell::<M>(c) };
+    call(shell, func, Allowed::UNSUPPORTED, |_, _| {
+        Err(Failure::error(format!("not supported by this FMU ({why})")))
+    })
+}
+
+/// The FMI 3.0 state of an instance (for tests).
+///
+/// # Safety
+/// `c` is NULL or a live instance of this FMU.
+pub unsafe fn state_of<M: Model>(c: fmi3Instance) -> Option<State> {
+    // SAFETY: this function has the same contract as the callee.
+    let shell = unsafe { shell::<M>(c) }?;
+    let _busy = shell.enter()?;
+    // SAFETY: exclusive while `_busy` is held.
+    Some(unsafe { &*shell.inner.get() }.state)
+}

@@ -1,0 +1,30 @@
+//! FMI 3.0 Co-Simulation export skin over the fmi2 layer's instance core.
+//!
+//! A model crate's `impl fmi2::Model` and its `variables!` declaration stay the one source:
+//! a thin `cdylib` crate says `fmi3::export_fmu3!(TheModel);` and gets every function of
+//! `fmi3Functions.h`. This crate holds only what FMI 3.0 changes:
+//!
+//! - [`abi`]: the FMI 3.0 C types, constants and function types, hand-written;
+//! - [`decl3`]: the independent variable `time` FMI 3.0 requires, the instantiation token;
+//! - [`capabilities`]: the `<CoSimulation>` flags the skin implements;
+//! - [`state`]: the FMI 3.0 Co-Simulation state machine (no Event Mode);
+//! - [`logger`]: the FMI 3.0 `logMessage` callback (not variadic), with the 2.0 filter rules;
+//! - `ffi` (hidden): pointer checks, `catch_unwind`, status mapping, and the adapter onto
+//!   `fmi2::instance::Instance` (life cycle, checked get/set, DoStep) behind [`export_fmu3!`].
+//!
+//! Like the fmi2 layer: no global mutable state, every instance a heap object reached only
+//! through its `fmi3Instance`, one call at a time per instance (a concurrent second call is
+//! refused with fmi3Error), panics answered with fmi3Fatal, never an abort.
+
+pub mod abi;
+pub mod capabilities;
+pub mod decl3;
+mod exports;
+#[doc(hidden)]
+pub mod ffi;
+pub mod logger;
+pub mod state;
+
+/// Re-exported for [`export_fmu3!`], so model crates need not name `fmi2` paths themselves.
+#[doc(hidden)]
+pub use fmi2;

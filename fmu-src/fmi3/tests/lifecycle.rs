@@ -1,0 +1,560 @@
+//! The FMI 3.0 skin driven through its exported C functions, on the fmi2 layer's demo lag:
+//! the Co-Simulation state machine, checked get/set with nValues, the `time` variable,
+//! fmi3DoStep's out-arguments, bad input answered with fmi3Error plus a logged message naming
+//! the function and the rule, panics answered with fmi3Fatal, unsupported functions, and the
+//! same numbers as the FMI 2.0 skin bit for bit.
+
+#[path = "../../fmi2/tests/common/mod.rs"]
+mod common;
+
+use std::ffi::{CStr, CString, c_char, c_void};
+use std::ptr::{null, null_mut};
+use std::sync::Mutex;
+
+use common::{VR_FAULT, VR_HOLD, VR_K, VR_STEPS, VR_TAU, VR_U, VR_Y};
+use fmi3::abi::*;
+use fmi3::decl3::TIME_VR;
+
+fmi2::export_fmu!(common::Lag);
+fmi3::export_fmu3!(common::Lag);
+
+#[derive(Clone, Debug)]
+struct Entry {
+    status: fmi3Status,
+    category: String,
+    message: String,
+}
+
+#[derive(Default)]
+struct Log(Mutex<Vec<Entry>>);
+
+impl Log {
+    fn take(&self) -> Vec<Entry> {
+        std::mem::take(&mut *self.0.lock().unwrap())
+    }
+    #[track_caller]
+    fn expect(&self, status: fmi3Status, needles: &[&str]) {
+        let entries = self.take();
+        assert!(
+            entries
+                .iter()
+                .any(|e| e.status == status && needles.iter().all(|n| e.message.contains(n))),
+            "no status-{status} message containing {needles:?} in {entries:#?}"
+        );
+    }
+}
+
+unsafe extern "C" fn record(
+    env: fmi3InstanceEnvironment,
+    status: fmi3Status,
+    category: fmi3String,
+    message: fmi3String,
+) {
+    // SAFETY: the skin passes NUL-terminated strings and, as env, the `&Log` we gave it.
+    unsafe {
+        assert!(!category.is_null() && !message.is_null());
+        let log = &*(env as *const Log);
+        log.0.lock().unwrap().push(Entry {
+            status,
+            category: CStr::from_ptr(category).to_string_lossy().into_owned(),
+            message: CStr::from_ptr(message).to_string_lossy().into_owned(),
+        });
+    }
+}
+
+fn token() -> CString {
+    CString::new(fmi2::decl::guid_str(&common::GUID)).unwrap()
+}
+
+/// One FMI 3.0 instance; freed on drop.
+struct Fmu {
+    c: fmi3Instance,
+    log: Box<Log>,
+}
+
+impl Fmu {
+    fn try_new(token: &CStr, event_mode_used: bool) -> (fmi3Instance, Box<Log>) {
+        let log = Box::new(Log::default());
+        let name = CString::new("lag3").unwrap();
+        // SAFETY: valid strings; the log outlives the instance.
+        let c = unsafe {
+            fmi3InstantiateCoSimulation(
+                name.as_ptr(),
+                token.as_ptr(),
+                null(),
+                false,
+                false,
+                event_mode_used,
+                false,
+                null(),
+                0,
+                &*log as *const Log as *mut c_void,
+                Some(record),
+                None,
+            )
+        };
+        (c, log)
+    }
+    fn new() -> Fmu {
+        let (c, log) = Fmu::try_new(&token(), false);
+        assert!(!c.is_null(), "{:?}", log.take());
+        Fmu { c, log }
+    }
+    fn enter_init(&self, start: f64, stop: Option<f64>) -> fmi3Status {
+        // SAFETY: live instance.
+        unsafe {
+            fmi3EnterInitializationMode(
+                self.c,
+                false,
+                0.0,
+                start,
+                stop.is_some(),
+                stop.unwrap_or(0.0),
+            )
+        }
+    }
+    #[track_caller]
+    fn init(&self, start: f64, stop: Option<f64>) {
+        assert_eq!(self.enter_init(start, stop), fmi3OK);
+        // SAFETY: live instance.
+        assert_eq!(
+            unsafe { fmi3ExitInitializationMode(self.c) },
+            fmi3OK,
+            "{:?}",
+            self.log.take()
+        );
+    }
+    fn set_f64(&self, vrs: &[u32], vs: &[f64]) -> fmi3Status {
+        // SAFETY: live instance, arrays of the given lengths.
+        unsafe { fmi3SetFloat64(self.c, vrs.as_ptr(), vrs.len(), vs.as_ptr(), vs.len()) }
+    }
+    fn get_f64(&self, vrs: &[u32]) -> (fmi3Status, Vec<f64>) {
+        let mut out = vec![f64::NAN; vrs.len()];
+        // SAFETY: live instance, arrays of the given lengths.
+        let s =
+            unsafe { fmi3GetFloat64(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len()) };
+        (s, out)
+    }
+    #[track_caller]
+    fn real(&self, vr: u32) -> f64 {
+        let (s, v) = self.get_f64(&[vr]);
+        assert_eq!(s, fmi3OK, "{:?}", self.log.take());
+        v[0]
+    }
+    /// DoStep returning (status, eventHandlingNeeded, terminateSimulation, earlyReturn,
+    /// lastSuccessfulTime), the flags pre-set to true so that "written false" is visible.
+    fn step(&self, t: f64, h: f64) -> (fmi3Status, bool, bool, bool, f64) {
+        let (mut e, mut term, mut early, mut last) = (true, true, true, f64::NAN);
+        // SAFETY: live instance, valid out pointers.
+        let s = unsafe { fmi3DoStep(self.c, t, h, true, &mut e, &mut term, &mut early, &mut last) };
+        (s, e, term, early, last)
+    }
+    fn state(&self) -> Option<fmi3::state::State> {
+        // SAFETY: live instance.
+        unsafe { fmi3::ffi::state_of::<common::Lag>(self.c) }
+    }
+}
+
+impl Drop for Fmu {
+    fn drop(&mut self) {
+        // SAFETY: live instance, not used afterwards.
+        unsafe { fmi3FreeInstance(self.c) }
+    }
+}
+
+use fmi3::state::State;
+
+#[test]
+fn version_is_3_0() {
+    // SAFETY: returns a static string.
+    assert_eq!(
+        unsafe { CStr::from_ptr(fmi3GetVersion()) }.to_bytes(),
+        b"3.0"
+    );
+}
+
+#[test]
+fn co_simulation_life_cycle() {
+    let fmu = Fmu::new();
+    assert_eq!(fmu.state(), Some(State::Instantiated));
+    assert_eq!(fmu.set_f64(&[VR_K], &[2.0]), fmi3OK);
+    assert_eq!(fmu.enter_init(0.5, Some(2.0)), fmi3OK);
+    assert_eq!(fmu.state(), Some(State::InitializationMode));
+    assert_eq!(
+        fmu.real(TIME_VR),
+        0.5,
+        "time is the start time in initialization"
+    );
+    // SAFETY: live instance.
+    assert_eq!(unsafe { fmi3ExitInitializationMode(fmu.c) }, fmi3OK);
+    assert_eq!(
+        fmu.state(),
+        Some(State::StepMode),
+        "no Event Mode: straight to Step Mode"
+    );
+    assert_eq!(fmu.set_f64(&[VR_U], &[1.0]), fmi3OK);
+    let (s, event, term, early, last) = fmu.step(0.5, 0.25);
+    assert_eq!((s, event, term, early), (fmi3OK, false, false, false));
+    assert_eq!(last, 0.75);
+    assert_eq!(fmu.real(TIME_VR), 0.75);
+    let expected = 2.0 * (1.0 - (-0.25f64 / 0.5).exp());
+    assert_eq!(fmu.real(VR_Y), expected);
+    // Int32 and Boolean
+    let (mut steps, vr) = (-1, VR_STEPS);
+    // SAFETY: live instance, one-element arrays.
+    assert_eq!(
+        unsafe { fmi3GetInt32(fmu.c, &vr, 1, &mut steps, 1) },
+        fmi3OK
+    );
+    assert_eq!(steps, 1);
+    let (hold, vr) = (true, VR_HOLD);
+    // SAFETY: as above.
+    assert_eq!(unsafe { fmi3SetBoolean(fmu.c, &vr, 1, &hold, 1) }, fmi3OK);
+    let mut back = false;
+    // SAFETY: as above.
+    assert_eq!(
+        unsafe { fmi3GetBoolean(fmu.c, &vr, 1, &mut back, 1) },
+        fmi3OK
+    );
+    assert!(back);
+    // SAFETY: live instance.
+    assert_eq!(unsafe { fmi3Terminate(fmu.c) }, fmi3OK);
+    assert_eq!(fmu.state(), Some(State::Terminated));
+    assert_eq!(
+        fmu.real(VR_Y),
+        expected,
+        "outputs stay readable after Terminate"
+    );
+    // SAFETY: live instance.
+    assert_eq!(unsafe { fmi3Reset(fmu.c) }, fmi3OK);
+    assert_eq!(fmu.state(), Some(State::Instantiated));
+    fmu.init(0.0, None);
+    assert_eq!(fmu.real(VR_K), 1.0, "Reset restores the start values");
+}
+
+#[test]
+fn same_numbers_as_the_fmi2_skin_bit_for_bit() {
+    let fmu2 = common::Fmu::new("lag2");
+    fmu2.init(0.0, Some(10.0));
+    let fmu3 = Fmu::new();
+    fmu3.init(0.0, Some(10.0));
+    let u = |t: f64| (3.0 * t).sin() + 0.5 * (t > 2.0) as i32 as f64;
+    let h = 0.01;
+    let ys2 = common::run(&fmu2, 0.0, h, 1000, u);
+    let mut ys3 = Vec::new();
+    for i in 0..1000 {
+        let t = i as f64 * h;
+        assert_eq!(fmu3.set_f64(&[VR_U], &[u(t)]), fmi3OK);
+        let (s, ..) = fmu3.step(t, h);
+        assert_eq!(s, fmi3OK);
+        ys3.push(fmu3.real(VR_Y).to_bits());
+    }
+    assert_eq!(ys2, ys3);
+}
+
+#[test]
+fn wrong_token_event_mode_and_missing_name_give_null_with_a_message() {
+    let (c, log) = Fmu::try_new(c"{not-the-token}", false);
+    assert!(c.is_null());
+    log.expect(
+        fmi3Error,
+        &["fmi3InstantiateCoSimulation", "Wrong instantiationToken"],
+    );
+    let (c, log) = Fmu::try_new(&token(), true);
+    assert!(c.is_null());
+    log.expect(fmi3Error, &["eventModeUsed", "hasEventMode"]);
+    let log = Log::default();
+    // SAFETY: NULL name and token are legal to pass (and refused).
+    let c = unsafe {
+        fmi3InstantiateCoSimulation(
+            null(),
+            null(),
+            null(),
+            false,
+            false,
+            false,
+            false,
+            null(),
+            0,
+            &log as *const Log as *mut c_void,
+            Some(record),
+            None,
+        )
+    };
+    assert!(c.is_null());
+    log.expect(fmi3Error, &["Missing instance name"]);
+    // Model Exchange and Scheduled Execution: NULL, with the reason.
+    let name = c"me";
+    let me = fmi3InstantiateModelExchange(
+        name.as_ptr(),
+        token().as_ptr(),
+        null(),
+        false,
+        false,
+        &log as *const Log as *mut c_void,
+        Some(record),
+    );
+    assert!(me.is_null());
+    log.expect(
+        fmi3Error,
+        &["fmi3InstantiateModelExchange", "only Co-Simulation"],
+    );
+}
+
+#[test]
+fn null_and_foreign_instances_are_refused_without_a_crash() {
+    let mut v = 0.0;
+    let vr = VR_Y;
+    // SAFETY: NULL is the case under test; it is never dereferenced.
+    unsafe {
+        assert_eq!(fmi3GetFloat64(null_mut(), &vr, 1, &mut v, 1), fmi3Error);
+        assert_eq!(
+            fmi3DoStep(
+                null_mut(),
+                0.0,
+                0.1,
+                true,
+                null_mut(),
+                null_mut(),
+                null_mut(),
+                null_mut()
+            ),
+            fmi3Error
+        );
+        assert_eq!(fmi3EnterEventMode(null_mut()), fmi3Error);
+        fmi3FreeInstance(null_mut());
+    }
+    // An FMI 2.0 component of the same model is not an FMI 3.0 instance.
+    let fmu2 = common::Fmu::new("lag2");
+    // SAFETY: a live allocation of the fmi2 layer; its tag differs, so it is refused.
+    assert_eq!(unsafe { fmi3Terminate(fmu2.c) }, fmi3Error);
+}
+
+#[test]
+fn illegal_call_sequences_are_refused_and_named() {
+    let fmu = Fmu::new();
+    let (s, ..) = fmu.step(0.0, 0.1);
+    assert_eq!(s, fmi3Error);
+    fmu.log.expect(
+        fmi3Error,
+        &[
+            "fmi3DoStep",
+            "Illegal call sequence",
+            "Instantiated",
+            "StepMode",
+        ],
+    );
+    assert_eq!(fmu.state(), Some(State::Error));
+    // In Error: reads for debugging, Reset; not Terminate.
+    // SAFETY: live instance.
+    assert_eq!(unsafe { fmi3Terminate(fmu.c) }, fmi3Error);
+    // SAFETY: live instance.
+    assert_eq!(unsafe { fmi3Reset(fmu.c) }, fmi3OK);
+    fmu.init(0.0, None);
+    assert_eq!(fmu.enter_init(0.0, None), fmi3Error);
+    fmu.log
+        .expect(fmi3Error, &["fmi3EnterInitializationMode", "StepMode"]);
+}
+
+#[test]
+fn bad_arrays_and_values_are_refused_with_the_rule() {
+    let fmu = Fmu::new();
+    fmu.init(0.0, None);
+    let vr = [VR_U];
+    // nValues must equal nValueReferences for scalars
+    // SAFETY: arrays of 1 element; nValues = 2 is refused before the array is read.
+    let s = unsafe { fmi3SetFloat64(fmu.c, vr.as_ptr(), 1, [1.0].as_ptr(), 2) };
+    assert_eq!(s, fmi3Error);
+    fmu.log.expect(
+        fmi3Error,
+        &["fmi3SetFloat64", "nValues = 2", "nValueReferences = 1"],
+    );
+
+    let fmu = Fmu::new();
+    fmu.init(0.0, None);
+    // SAFETY: NULL values with a non-zero length are refused, never read.
+    let s = unsafe { fmi3SetFloat64(fmu.c, vr.as_ptr(), 1, null(), 1) };
+    assert_eq!(s, fmi3Error);
+    fmu.log
+        .expect(fmi3Error, &["fmi3SetFloat64", "values[] is NULL"]);
+
+    let fmu = Fmu::new();
+    fmu.init(0.0, None);
+    assert_eq!(fmu.set_f64(&[VR_U], &[f64::NAN]), fmi3Error);
+    fmu.log
+        .expect(fmi3Error, &["fmi3SetFloat64", "not a finite number"]);
+
+    let fmu = Fmu::new();
+    fmu.init(0.0, None);
+    assert_eq!(
+        fmu.set_f64(&[VR_TAU], &[1.0]),
+        fmi3Error,
+        "fixed parameter in Step Mode"
+    );
+    fmu.log
+        .expect(fmi3Error, &["fmi3SetFloat64", "tau", "cannot be set"]);
+
+    let fmu = Fmu::new();
+    fmu.init(0.0, None);
+    assert_eq!(fmu.set_f64(&[VR_U, TIME_VR], &[1.0, 2.0]), fmi3Error);
+    fmu.log
+        .expect(fmi3Error, &["fmi3SetFloat64", "`time`", "independent"]);
+    assert_eq!(fmu.real(VR_U), 0.0, "all-or-nothing: u kept its value");
+
+    let fmu = Fmu::new();
+    fmu.init(0.0, None);
+    let mut flag = false;
+    let mut last = 0.0;
+    // SAFETY: NULL out-arguments are refused before anything is written.
+    let s = unsafe {
+        fmi3DoStep(
+            fmu.c,
+            0.0,
+            0.1,
+            true,
+            &mut flag,
+            null_mut(),
+            &mut flag,
+            &mut last,
+        )
+    };
+    assert_eq!(s, fmi3Error);
+    fmu.log
+        .expect(fmi3Error, &["fmi3DoStep", "terminateSimulation is NULL"]);
+
+    let fmu = Fmu::new();
+    fmu.init(0.0, Some(1.0));
+    let (s, ..) = fmu.step(0.0, 2.0);
+    assert_eq!(s, fmi3Error);
+    fmu.log.expect(fmi3Error, &["fmi3DoStep", "stopTime"]);
+}
+
+#[test]
+fn failed_step_reports_the_last_successful_time() {
+    let fmu = Fmu::new();
+    fmu.init(0.0, None);
+    assert_eq!(fmu.step(0.0, 0.1).0, fmi3OK);
+    let (vr, fault) = (VR_FAULT, 1);
+    // SAFETY: live instance, one-element arrays.
+    assert_eq!(unsafe { fmi3SetInt32(fmu.c, &vr, 1, &fault, 1) }, fmi3OK);
+    let (s, _, _, _, last) = fmu.step(0.1, 0.1);
+    assert_eq!(s, fmi3Error);
+    assert_eq!(last, 0.1);
+    fmu.log
+        .expect(fmi3Error, &["fmi3DoStep", "injected failure"]);
+}
+
+#[test]
+fn a_panicking_model_gives_fatal_not_an_abort() {
+    let fmu = Fmu::new();
+    fmu.init(0.0, None);
+    let (vr, fault) = (VR_FAULT, 2);
+    // SAFETY: live instance, one-element arrays.
+    assert_eq!(unsafe { fmi3SetInt32(fmu.c, &vr, 1, &fault, 1) }, fmi3OK);
+    assert_eq!(fmu.step(0.0, 0.1).0, fmi3Fatal);
+    fmu.log
+        .expect(fmi3Fatal, &["fmi3DoStep", "panicked", "injected panic"]);
+    assert_eq!(fmu.state(), Some(State::Fatal));
+    // SAFETY: live instance.
+    assert_eq!(
+        unsafe { fmi3Reset(fmu.c) },
+        fmi3Error,
+        "only FreeInstance after Fatal"
+    );
+}
+
+#[test]
+fn unsupported_functions_answer_error_with_the_capability() {
+    let cases: [(&str, fn(fmi3Instance) -> fmi3Status, &str); 5] = [
+        (
+            "fmi3EnterEventMode",
+            |c| unsafe { fmi3EnterEventMode(c) },
+            "hasEventMode",
+        ),
+        (
+            "fmi3GetFMUState",
+            |c| unsafe { fmi3GetFMUState(c, null_mut()) },
+            "canGetAndSetFMUState",
+        ),
+        (
+            "fmi3SetTime",
+            |c| unsafe { fmi3SetTime(c, 1.0) },
+            "Model Exchange",
+        ),
+        (
+            "fmi3EnterStepMode",
+            |c| unsafe { fmi3EnterStepMode(c) },
+            "hasEventMode",
+        ),
+        (
+            "fmi3GetDirectionalDerivative",
+            |c| unsafe {
+                fmi3GetDirectionalDerivative(c, null(), 0, null(), 0, null(), 0, null_mut(), 0)
+            },
+            "providesDirectionalDerivatives",
+        ),
+    ];
+    for (name, f, flag) in cases {
+        let fmu = Fmu::new();
+        assert_eq!(f(fmu.c), fmi3Error, "{name}");
+        fmu.log.expect(fmi3Error, &[name, "not supported", flag]);
+    }
+}
+
+#[test]
+fn types_without_variables_accept_only_empty_lists() {
+    let fmu = Fmu::new();
+    fmu.init(0.0, None);
+    // SAFETY: empty lists, NULL arrays with zero length.
+    assert_eq!(
+        unsafe { fmi3GetFloat32(fmu.c, null(), 0, null_mut(), 0) },
+        fmi3OK
+    );
+    let vr = VR_Y;
+    let mut v: *const c_char = null();
+    // SAFETY: one-element arrays.
+    assert_eq!(
+        unsafe { fmi3GetString(fmu.c, &vr, 1, &mut v, 1) },
+        fmi3Error
+    );
+    fmu.log
+        .expect(fmi3Error, &["fmi3GetString", "no String variables"]);
+}
+
+#[test]
+fn logging_respects_categories_and_the_debug_switch() {
+    let fmu = Fmu::new();
+    let cat = c"logStatusDiscard";
+    let cats = [cat.as_ptr()];
+    // SAFETY: one valid category string.
+    assert_eq!(
+        unsafe { fmi3SetDebugLogging(fmu.c, true, 1, cats.as_ptr()) },
+        fmi3OK
+    );
+    let bad = [c"noSuchCategory".as_ptr()];
+    // SAFETY: as above.
+    assert_eq!(
+        unsafe { fmi3SetDebugLogging(fmu.c, true, 1, bad.as_ptr()) },
+        fmi3Error
+    );
+    let entries = fmu.log.take();
+    assert!(
+        entries.iter().any(|e| e
+            .message
+            .contains("unknown log category \"noSuchCategory\"")
+            && e.category == "logStatusError"),
+        "{entries:#?}"
+    );
+}
+
+#[test]
+fn set_of_k_in_initialization_then_read_of_outputs() {
+    // Reads in initialization mode see the values set so far (the core builds the model).
+    let fmu = Fmu::new();
+    assert_eq!(fmu.enter_init(0.0, None), fmi3OK);
+    assert_eq!(fmu.set_f64(&[common::VR_Y0], &[0.25]), fmi3OK);
+    assert_eq!(fmu.real(VR_Y), 0.25);
+    let (s, v) = fmu.get_f64(&[TIME_VR, VR_Y, VR_K]);
+    assert_eq!(s, fmi3OK);
+    assert_eq!(v, [0.0, 0.25, 1.0], "time mixed with model variables");
+}
