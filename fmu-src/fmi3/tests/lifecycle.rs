@@ -465,7 +465,9 @@ fn a_panicking_model_gives_fatal_not_an_abort() {
 
 #[test]
 fn unsupported_functions_answer_error_with_the_capability() {
-    let cases: [(&str, fn(fmi3Instance) -> fmi3Status, &str); 5] = [
+    type Call = fn(fmi3Instance) -> fmi3Status;
+    // SAFETY (each closure): a live instance; no pointer argument is read by these functions.
+    let cases: [(&str, Call, &str); 5] = [
         (
             "fmi3EnterEventMode",
             |c| unsafe { fmi3EnterEventMode(c) },
