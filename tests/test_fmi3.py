@@ -19,7 +19,7 @@ from fmpy.fmi3 import FMU3Slave
 from fmpy.validation import validate_fmu
 
 import fmu_util
-from cosim import fmpy3_master, fmpy_master
+from cosim import ecos_master, fmpy3_master, fmpy_master
 from cosim.closed_loop import AMBIENT_DEGC, RECORD, START_ANGLE_DEG
 
 MODELS = ("SmaFinger", "SmaPid", "SmaWireThermal")
@@ -190,6 +190,20 @@ def test_closed_loop_through_fmu3slave_matches_fmi2_bit_for_bit(dist, dist3):
     same_bits(r2, r3)
     assert abs(r3["finger.phi"][-1] - START_ANGLE_DEG) > 5.0, "the loop moved the finger"
     assert [m for m in fmpy3_master.MESSAGES if m[1] >= 3] == []
+
+
+def test_ecos_runs_the_fmi3_closed_loop_as_the_fmi2_one(dist, dist3):
+    # Ecos (ecospy 0.7.2) loads FMI 3.0 CS FMUs; it prints 'Function "fmi3GetVersion" is not
+    # provided by this FMU.' while loading (the symbol is exported, see the nm test) and then
+    # runs. In a subprocess: Ecos crashes its process on a failed instantiation.
+    stop, step = 2.0, 1e-3
+    r2 = ecos_master.simulate_in_subprocess(closed_loop_components(dist, 10.0), CONNECTIONS,
+                                            stop, step, RECORD, timeout=300)
+    r3 = ecos_master.simulate_in_subprocess(closed_loop_components(dist3, 10.0), CONNECTIONS,
+                                            stop, step, RECORD, timeout=300)
+    assert len(r3) == int(round(stop / step)) + 1
+    same_bits(r2, r3)
+    assert abs(r3["finger.phi"][-1] - START_ANGLE_DEG) > 5.0, "the loop moved the finger"
 
 
 class Recorder:

@@ -86,10 +86,15 @@ def _inputs_as_held(result, types, record):
     return result
 
 
+# FMI 3.0 type names as the FMI 2.0 ones Ecos' connection and parameter calls are named by
+# (its FMI 3.0 support runs the same calls on Float64/Int32/Boolean variables).
+_FMI3_AS_FMI2 = {"Float64": "Real", "Int32": "Integer"}
+
+
 def _variable_types(fmu_path):
     """name -> (FMI type, causality), e.g. ("Real", "input")."""
     md = read_model_description(fmu_path)
-    return {v.name: (v.type, v.causality) for v in md.modelVariables}
+    return {v.name: (_FMI3_AS_FMI2.get(v.type, v.type), v.causality) for v in md.modelVariables}
 
 
 def _identifier(component, variable):
