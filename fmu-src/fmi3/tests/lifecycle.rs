@@ -560,3 +560,90 @@ fn set_of_k_in_initialization_then_read_of_outputs() {
     assert_eq!(s, fmi3OK);
     assert_eq!(v, [0.0, 0.25, 1.0], "time mixed with model variables");
 }
+
+#[test]
+fn instances_on_threads_are_independent() {
+    let u = |t: f64| (2.0 * t).cos();
+    let run = |seed: f64| {
+        let fmu = Fmu::new();
+        assert_eq!(fmu.set_f64(&[VR_K], &[seed]), fmi3OK);
+        fmu.init(0.0, None);
+        let mut ys = Vec::new();
+        for i in 0..2000 {
+            let t = i as f64 * 1e-3;
+            assert_eq!(fmu.set_f64(&[VR_U], &[u(t)]), fmi3OK);
+            assert_eq!(fmu.step(t, 1e-3).0, fmi3OK);
+            ys.push(fmu.real(VR_Y).to_bits());
+        }
+        ys
+    };
+    let alone: Vec<Vec<u64>> = [1.0, 2.0, 3.0, 4.0].iter().map(|k| run(*k)).collect();
+    let threaded: Vec<Vec<u64>> = std::thread::scope(|s| {
+        let handles: Vec<_> = [1.0, 2.0, 3.0, 4.0]
+            .iter()
+            .map(|k| s.spawn(move || run(*k)))
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().expect("thread"))
+            .collect()
+    });
+    assert_eq!(alone, threaded);
+    assert_ne!(alone[0], alone[1], "different gains give different outputs");
+}
+
+/// The instance a re-entering logger calls back into, and what that call answered.
+static REENTER: std::sync::atomic::AtomicPtr<c_void> =
+    std::sync::atomic::AtomicPtr::new(null_mut());
+static REENTERED: Mutex<Vec<fmi3Status>> = Mutex::new(Vec::new());
+
+unsafe extern "C" fn reentering(
+    env: fmi3InstanceEnvironment,
+    status: fmi3Status,
+    category: fmi3String,
+    message: fmi3String,
+) {
+    let c = REENTER.swap(null_mut(), std::sync::atomic::Ordering::SeqCst);
+    if !c.is_null() {
+        // SAFETY: a live instance, called while its own call is still running (the case
+        // under test: it must be refused, not run).
+        REENTERED.lock().unwrap().push(unsafe { fmi3Terminate(c) });
+    }
+    // SAFETY: as for `record`.
+    unsafe { record(env, status, category, message) };
+}
+
+#[test]
+fn a_call_while_another_runs_on_the_instance_is_refused() {
+    let log = Box::new(Log::default());
+    let name = c"reenter";
+    // SAFETY: valid strings; the log outlives the instance.
+    let c = unsafe {
+        fmi3InstantiateCoSimulation(
+            name.as_ptr(),
+            token().as_ptr(),
+            null(),
+            false,
+            false,
+            false,
+            false,
+            null(),
+            0,
+            &*log as *const Log as *mut c_void,
+            Some(reentering),
+            None,
+        )
+    };
+    assert!(!c.is_null());
+    REENTER.store(c, std::sync::atomic::Ordering::SeqCst);
+    // An illegal call: its error message goes to the logger while the call holds the instance.
+    // SAFETY: live instance.
+    assert_eq!(unsafe { fmi3ExitInitializationMode(c) }, fmi3Error);
+    assert_eq!(*REENTERED.lock().unwrap(), [fmi3Error]);
+    log.expect(
+        fmi3Error,
+        &["fmi3Terminate", "another call on this instance is running"],
+    );
+    // SAFETY: live instance, freed once.
+    unsafe { fmi3FreeInstance(c) };
+}
