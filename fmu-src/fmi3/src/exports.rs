@@ -8,11 +8,13 @@
 /// flag that says so; Get/Set of types the model has no variables of accept only an empty
 /// list.
 ///
-/// The declaration is checked at compile time against the FMI 3.0 additions
-/// (`fmi3::decl3::assert_declaration`).
+/// The declaration is checked at compile time, with the FMI 2.0 layer's rules
+/// (`fmi2::check::assert_model`) and the FMI 3.0 additions (`fmi3::decl3::assert_declaration`).
 #[macro_export]
 macro_rules! export_fmu3 {
     ($model:ty) => {
+        // The FMI 2.0 layer's declaration checks (as in `fmi2::export_fmu!`), then FMI 3.0's.
+        const _: () = $crate::fmi2::check::assert_model::<$model>();
         const _: () = $crate::decl3::assert_declaration(<$model as $crate::fmi2::model::Model>::DECL);
 
         $crate::export_fmu3!(@impl $model, $crate::abi);
