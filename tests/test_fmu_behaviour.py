@@ -95,14 +95,29 @@ def test_fixed_parameter_cannot_change_after_initialization(path, profile):
 
 
 def test_tunable_parameter_changes_mid_run(path, profile):
-    s = fresh(path, profile, "tunable")
+    """A tunable set mid-run is read back AND changes the response: two instances driven
+    alike part once one of them gets the new value, and not before."""
+    changed = fresh(path, profile, "tunable")
+    reference = fresh(path, profile, "tunable_ref")
+    h, n, switch = 0.01, 150, 50  # the finger's delay is 0.4 s: let it move first
     try:
-        s.fmu.doStep(0.0, 1e-3)
-        s.set_real(**{profile.tunable: profile.tunable_value})
-        s.fmu.doStep(1e-3, 1e-3)
-        assert s.get_real(profile.tunable)[0] == profile.tunable_value
+        for s in (changed, reference):
+            s.set_real(**{profile.input: profile.drive})
+        first = profile.outputs[0]
+        for k in range(n):
+            if k == switch:
+                a, b = changed.get_real(first)[0], reference.get_real(first)[0]
+                assert a == b, "identical until the change"
+                changed.set_real(**{profile.tunable: profile.tunable_value})
+            for s in (changed, reference):
+                s.fmu.doStep(k * h, h)
+        assert changed.get_real(profile.tunable)[0] == profile.tunable_value
+        assert reference.get_real(profile.tunable)[0] != profile.tunable_value
+        a, b = changed.get_real(first)[0], reference.get_real(first)[0]
+        assert abs(a - b) > 1e-6 * max(1.0, abs(b)), f"{first}: {a} vs {b}: the new value had no effect"
     finally:
-        s.close()
+        changed.close()
+        reference.close()
 
 
 def test_unknown_value_reference_is_an_error(path, profile):

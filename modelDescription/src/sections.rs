@@ -8,21 +8,8 @@ use crate::number::real;
 use crate::structure::{ModelStructure, Unknown};
 use crate::xml::{Attrs, Xml};
 
-/// What the fmi2 export layer implements, stated once. Change a flag only together with the
-/// layer: a master trusts these (fmpy cuts the last step only with variable step sizes,
-/// libcosim snapshots only with FMU-state support).
-const CO_SIMULATION_FLAGS: [(&str, &str); 10] = [
-    ("needsExecutionTool", "false"),
-    ("canHandleVariableCommunicationStepSize", "true"),
-    ("canInterpolateInputs", "false"),
-    ("maxOutputDerivativeOrder", "0"),
-    ("canRunAsynchronuously", "false"),
-    ("canBeInstantiatedOnlyOncePerProcess", "false"),
-    ("canNotUseMemoryManagementFunctions", "true"),
-    ("canGetAndSetFMUstate", "true"),
-    ("canSerializeFMUstate", "true"),
-    ("providesDirectionalDerivative", "false"),
-];
+/// What the fmi2 export layer implements, stated once in the layer (and hashed into the GUID).
+const CO_SIMULATION_FLAGS: [(&str, &str); 10] = fmi2::decl::CO_SIMULATION_FLAGS;
 
 pub fn root_attributes(decl: &ModelDecl, guid: &str, generation: &Generation) -> Attrs {
     let mut a: Attrs = vec![

@@ -12,6 +12,12 @@
 
 use std::fmt;
 
+/// Most samples one [`Pid::advance`] runs. At the default 10 ms sample period that is a
+/// 10^4 s step, and a 1 s step even at the smallest declared period (1 µs); one call stays
+/// in the milliseconds (docs/model.md, "Work per step"). A longer step is refused with
+/// [`PidError::TooManySamples`] before any sample is taken.
+pub const MAX_SAMPLES_PER_STEP: f64 = 1.0e6;
+
 /// Tuning and limits of the controller. Gains act on e = φ − φ_ref in rad.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PidParams {
@@ -39,6 +45,9 @@ pub enum PidError {
     NegativeFilter(f64),
     NonPositiveSamplePeriod(f64),
     BadInput(&'static str),
+    /// a step that spans more than [`MAX_SAMPLES_PER_STEP`] samples: `h` and the longest
+    /// step that would be taken, s
+    TooManySamples { h: f64, max: f64 },
 }
 
 impl fmt::Display for PidError {
@@ -55,6 +64,10 @@ impl fmt::Display for PidError {
                 write!(f, "sample period must be > 0 s, got {v}")
             }
             PidError::BadInput(name) => write!(f, "PID input {name} is not finite"),
+            PidError::TooManySamples { h, max } => write!(
+                f,
+                "step h = {h} s spans more than {MAX_SAMPLES_PER_STEP:e} controller samples; the longest step is {max} s"
+            ),
         }
     }
 }
@@ -193,6 +206,13 @@ impl Pid {
         // A sample within a millionth of a step of the step's end belongs to the next step:
         // masters that accumulate time (ecos: t += h) drift by many ULPs over a long run.
         let end = t + h - 1e-6 * h;
+        let due = (end - self.sample_time(self.state.next_sample)) / self.params.sample_period;
+        if due > MAX_SAMPLES_PER_STEP {
+            return Err(PidError::TooManySamples {
+                h,
+                max: MAX_SAMPLES_PER_STEP * self.params.sample_period,
+            });
+        }
         while self.sample_time(self.state.next_sample) < end {
             self.sample(inputs);
             self.state.next_sample += 1;
@@ -327,6 +347,23 @@ mod tests {
         pid.advance(0.0, 0.01, inputs(10.0, 10.0)).expect("finite");
         pid.advance(0.01, 0.01, inputs(20.0, 10.0)).expect("finite");
         assert_eq!(pid.state().derivative, 0.0);
+    }
+
+    #[test]
+    fn a_step_beyond_the_sample_cap_is_refused_before_any_sample() {
+        let p = PidParams {
+            sample_period: 1e-6,
+            ..params()
+        };
+        let mut pid = Pid::new(p, 0.0, 23.0).expect("valid");
+        pid.advance(0.0, 1e-3, inputs(10.0, 15.0)).expect("1000 samples");
+        let before = *pid.state();
+        let e = pid.advance(1e-3, 10.0, inputs(10.0, 15.0));
+        assert_eq!(e, Err(PidError::TooManySamples { h: 10.0, max: 1.0 }));
+        assert_eq!(*pid.state(), before, "no sample was taken");
+        // the cap never bites at the default 10 ms period, even for a 10^3 s step
+        let mut pid = Pid::new(params(), 0.0, 23.0).expect("valid");
+        pid.advance(0.0, 1e3, inputs(10.0, 15.0)).expect("10^5 samples");
     }
 
     #[test]

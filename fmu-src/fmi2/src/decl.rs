@@ -139,6 +139,23 @@ pub struct ModelDecl {
     pub variables: &'static [Variable],
 }
 
+/// The `<CoSimulation>` capability flags of every FMU built on this layer, stated once: the
+/// XML writer prints them and [`guid`] hashes them. Change a flag only together with the
+/// layer: a master trusts these (fmpy cuts the last step only with variable step sizes,
+/// libcosim snapshots only with FMU-state support).
+pub const CO_SIMULATION_FLAGS: [(&str, &str); 10] = [
+    ("needsExecutionTool", "false"),
+    ("canHandleVariableCommunicationStepSize", "true"),
+    ("canInterpolateInputs", "false"),
+    ("maxOutputDerivativeOrder", "0"),
+    ("canRunAsynchronuously", "false"),
+    ("canBeInstantiatedOnlyOncePerProcess", "false"),
+    ("canNotUseMemoryManagementFunctions", "true"),
+    ("canGetAndSetFMUstate", "true"),
+    ("canSerializeFMUstate", "true"),
+    ("providesDirectionalDerivative", "false"),
+];
+
 /// FNV-1a, 64 bit, usable in const context.
 const fn fnv(mut h: u64, bytes: &[u8]) -> u64 {
     let mut i = 0;
@@ -177,13 +194,69 @@ const fn fnv_opt_str(h: u64, v: Option<&str>) -> u64 {
     }
 }
 
+const fn fnv_pairs(mut h: u64, pairs: &[(&str, &str)]) -> u64 {
+    h = fnv_u64(h, pairs.len() as u64);
+    let mut i = 0;
+    while i < pairs.len() {
+        h = fnv(fnv(h, pairs[i].0.as_bytes()), pairs[i].1.as_bytes());
+        i += 1;
+    }
+    h
+}
+
+const fn fnv_units(mut h: u64, units: &[Unit]) -> u64 {
+    h = fnv_u64(h, units.len() as u64);
+    let mut i = 0;
+    while i < units.len() {
+        let u = &units[i];
+        h = fnv(h, u.name.as_bytes());
+        let exponents = [u.kg, u.m, u.s, u.a, u.k, u.mol, u.cd, u.rad];
+        let mut e = 0;
+        while e < exponents.len() {
+            h = fnv_u64(h, exponents[e] as u8 as u64);
+            e += 1;
+        }
+        h = fnv_u64(fnv_u64(h, u.factor.to_bits()), u.offset.to_bits());
+        i += 1;
+    }
+    h
+}
+
+const fn fnv_dependencies(h: u64, deps: Dependencies) -> u64 {
+    match deps {
+        Dependencies::All => fnv_u64(h, 0),
+        Dependencies::None => fnv_u64(h, 1),
+        Dependencies::On(vrs) => {
+            let mut h = fnv_u64(fnv_u64(h, 2), vrs.len() as u64);
+            let mut i = 0;
+            while i < vrs.len() {
+                h = fnv_u64(h, vrs[i] as u64);
+                i += 1;
+            }
+            h
+        }
+    }
+}
+
 /// Hash of everything in the declaration that a master could rely on, seeded differently
-/// for the two halves of the GUID.
-const fn hash_decl(decl: &ModelDecl, seed: u64) -> u64 {
+/// for the two halves of the GUID: identity and version, the capability `flags`, unit
+/// definitions, log categories, the default experiment, and per variable its name, value
+/// reference, causality, variability, initial, type, start, unit, range and dependencies.
+/// Descriptions are left out: they are documentation, and fixing a typo in one must not
+/// make saved FMU states and SSP files refer to "another" FMU.
+const fn hash_decl(decl: &ModelDecl, flags: &[(&str, &str)], seed: u64) -> u64 {
     let mut h = fnv_u64(0xcbf2_9ce4_8422_2325, seed);
     h = fnv(h, decl.model_identifier.as_bytes());
     h = fnv(h, decl.model_name.as_bytes());
     h = fnv(h, decl.version.as_bytes());
+    h = fnv_pairs(h, flags);
+    h = fnv_units(h, decl.units);
+    h = fnv_pairs(h, decl.log_categories);
+    let d = &decl.default_experiment;
+    h = fnv_u64(h, d.start_time.to_bits());
+    h = fnv_u64(h, d.stop_time.to_bits());
+    h = fnv_u64(h, d.step_size.to_bits());
+    h = fnv_u64(h, decl.variables.len() as u64);
     let mut i = 0;
     while i < decl.variables.len() {
         let v = &decl.variables[i];
@@ -222,6 +295,7 @@ const fn hash_decl(decl: &ModelDecl, seed: u64) -> u64 {
                 },
             ),
         };
+        h = fnv_dependencies(h, v.dependencies);
         i += 1;
     }
     h
@@ -234,8 +308,14 @@ const HEX: &[u8; 16] = b"0123456789abcdef";
 /// Use it as `pub const GUID: [u8; 39] = fmi2::decl::guid(&DECL);` (38 characters + NUL), so
 /// the bytes are a constant in the shared library and [`guid_str`] gives the `&str` form.
 pub const fn guid(decl: &ModelDecl) -> [u8; 39] {
-    let a = hash_decl(decl, 1);
-    let b = hash_decl(decl, 2);
+    guid_with_flags(decl, &CO_SIMULATION_FLAGS)
+}
+
+/// [`guid`] for a given set of capability flags (the real one always uses
+/// [`CO_SIMULATION_FLAGS`]; the tests vary them).
+const fn guid_with_flags(decl: &ModelDecl, flags: &[(&str, &str)]) -> [u8; 39] {
+    let a = hash_decl(decl, flags, 1);
+    let b = hash_decl(decl, flags, 2);
     let mut bytes = [0u8; 16];
     let mut i = 0;
     while i < 8 {
@@ -275,7 +355,7 @@ pub fn guid_str(guid: &[u8; 39]) -> &str {
 mod tests {
     use super::*;
 
-    static VARS: [Variable; 1] = [Variable {
+    const U: Variable = Variable {
         name: "u",
         vr: 0,
         description: "input",
@@ -289,7 +369,8 @@ mod tests {
             max: None,
         },
         dependencies: Dependencies::All,
-    }];
+    };
+    static VARS: [Variable; 1] = [U];
 
     const fn decl(version: &'static str) -> ModelDecl {
         ModelDecl {
@@ -318,5 +399,110 @@ mod tests {
         assert_eq!(s.matches('-').count(), 4);
         assert_ne!(G1, g2, "a changed declaration must change the GUID");
         assert_eq!(G1, guid(&decl("1")), "the GUID is deterministic");
+    }
+
+    static UNITS_S: [Unit; 1] = [Unit {
+        s: 1,
+        ..Unit::dimensionless("s")
+    }];
+    static UNITS_MS: [Unit; 1] = [Unit {
+        s: 1,
+        factor: 1e-3,
+        ..Unit::dimensionless("s")
+    }];
+    static UNITS_M: [Unit; 1] = [Unit {
+        m: 1,
+        ..Unit::dimensionless("s")
+    }];
+    static CATS_A: [(&str, &str); 1] = [("logEvents", "events")];
+    static CATS_B: [(&str, &str); 1] = [("logStatusError", "events")];
+    const Y: Variable = Variable {
+        name: "y",
+            vr: 1,
+            description: "output",
+            causality: Causality::Output,
+            variability: Variability::Continuous,
+            initial: None,
+            ty: VarType::Real {
+                start: None,
+                unit: None,
+                min: None,
+                max: None,
+            },
+            dependencies: Dependencies::On(&[0]),
+    };
+    static OUT_ON_U: [Variable; 2] = [U, Y];
+    static OUT_NONE: [Variable; 2] = [
+        U,
+        Variable {
+            dependencies: Dependencies::None,
+            ..Y
+        },
+    ];
+    static OUT_ALL: [Variable; 2] = [
+        U,
+        Variable {
+            dependencies: Dependencies::All,
+            ..Y
+        },
+    ];
+
+    /// Every part of the declaration a master relies on changes the GUID when it changes.
+    #[test]
+    fn guid_covers_everything_a_master_relies_on() {
+        let base = decl("1");
+        let g = guid(&base);
+        let variants: [(&str, ModelDecl); 8] = [
+            ("unit exponent", ModelDecl { units: &UNITS_M, ..base }),
+            ("unit factor", ModelDecl { units: &UNITS_MS, ..base }),
+            ("log category", ModelDecl { log_categories: &CATS_B, ..base }),
+            (
+                "default stop time",
+                ModelDecl {
+                    default_experiment: DefaultExperiment {
+                        stop_time: 2.0,
+                        ..base.default_experiment
+                    },
+                    ..base
+                },
+            ),
+            (
+                "default step size",
+                ModelDecl {
+                    default_experiment: DefaultExperiment {
+                        step_size: 0.02,
+                        ..base.default_experiment
+                    },
+                    ..base
+                },
+            ),
+            ("dependencies = all", ModelDecl { variables: &OUT_ALL, ..base }),
+            ("dependencies = none", ModelDecl { variables: &OUT_NONE, ..base }),
+            ("dependencies = [u]", ModelDecl { variables: &OUT_ON_U, ..base }),
+        ];
+        let with_units = ModelDecl { units: &UNITS_S, ..base };
+        let with_cats = ModelDecl { log_categories: &CATS_A, ..base };
+        let mut seen = vec![g, guid(&with_units), guid(&with_cats)];
+        for (what, d) in variants {
+            let gv = guid(&d);
+            assert!(!seen.contains(&gv), "changing the {what} did not change the GUID");
+            seen.push(gv);
+        }
+        // capability flags
+        let mut flags = CO_SIMULATION_FLAGS;
+        for i in 0..flags.len() {
+            let v = flags[i].1;
+            flags[i].1 = if v == "true" { "false" } else { "true" };
+            assert_ne!(
+                guid_with_flags(&base, &flags),
+                g,
+                "flipping {} did not change the GUID",
+                flags[i].0
+            );
+            flags[i].1 = v;
+        }
+        assert_eq!(guid_with_flags(&base, &flags), g);
+        // documentation alone does not
+        assert_eq!(guid(&ModelDecl { description: "other words", ..base }), g);
     }
 }

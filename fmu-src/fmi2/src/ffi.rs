@@ -14,7 +14,7 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
 use crate::abi::*;
-use crate::instance::{Answer, Failure, Instance, Kind, StatusKind};
+use crate::instance::{Answer, Failure, Instance, Kind, StatusKind, Success};
 use crate::logging::{LogCategory, Logger, Status};
 use crate::model::Model;
 use crate::state::{Func, State, allowed_names};
@@ -103,10 +103,10 @@ fn illegal_call(func: Func, state: State) -> Failure {
 
 /// Runs `body` on the instance of `shell` (from [`shell`]), with every check and mapping of
 /// this module.
-fn call<M: Model>(
+fn call<M: Model, R: Into<Success>>(
     shell: Option<&Shell<M>>,
     func: Func,
-    body: impl FnOnce(&mut Instance<M>, &Logger) -> Answer,
+    body: impl FnOnce(&mut Instance<M>, &Logger) -> Answer<R>,
 ) -> fmi2Status {
     let Some(shell) = shell else {
         // NULL or not ours: there is no logger to tell.
@@ -127,10 +127,14 @@ fn call<M: Model>(
         if !func.allowed_in(inst.state) {
             return Err(illegal_call(func, inst.state));
         }
-        body(inst, log)
+        body(inst, log).map(Into::into)
     }));
     match outcome {
-        Ok(Ok(())) => fmi2OK,
+        Ok(Ok(Success::Ok)) => fmi2OK,
+        Ok(Ok(Success::Warning(why))) => {
+            log.warning(|| format!("{}: {why}", func.name()));
+            fmi2Warning
+        }
         Ok(Err(failure)) if failure.status == Status::Discard => {
             log.log_with(Status::Discard, LogCategory::StatusDiscard, || {
                 format!("{}: {}", func.name(), failure.message)
@@ -139,8 +143,9 @@ fn call<M: Model>(
         }
         Ok(Err(failure)) => {
             log.error(&format!("{}: {}", func.name(), failure.message));
-            // Spec 2.1.3: after fmi2Error the instance cannot continue (only the E column).
-            if inst.state != State::Fatal {
+            // Spec 2.1.3: after fmi2Error the instance cannot continue (only the E column),
+            // unless the call changed nothing and says so.
+            if inst.state != State::Fatal && !failure.keeps_state {
                 inst.state = State::Error;
             }
             fmi2Error
@@ -730,7 +735,7 @@ pub unsafe fn get_status<M: Model>(
 ) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
     let shell = unsafe { shell::<M>(c) };
-    call(shell, Func::GetStatus, |_, _| {
+    call(shell, Func::GetStatus, |_, _| -> Answer {
         if value.is_null() {
             return Err(Failure::error("value is NULL"));
         }
@@ -766,7 +771,7 @@ pub unsafe fn get_integer_status<M: Model>(
 ) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
     let shell = unsafe { shell::<M>(c) };
-    call(shell, Func::GetIntegerStatus, |_, _| {
+    call(shell, Func::GetIntegerStatus, |_, _| -> Answer {
         if value.is_null() {
             return Err(Failure::error("value is NULL"));
         }
@@ -802,7 +807,7 @@ pub unsafe fn get_string_status<M: Model>(
 ) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
     let shell = unsafe { shell::<M>(c) };
-    call(shell, Func::GetStringStatus, |_, _| {
+    call(shell, Func::GetStringStatus, |_, _| -> Answer {
         if value.is_null() {
             return Err(Failure::error("value is NULL"));
         }

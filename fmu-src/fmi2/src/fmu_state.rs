@@ -241,6 +241,8 @@ impl<M: Model> Instance<M> {
         self.stop_time = decoded.stop_time;
         self.time = decoded.time;
         self.last_successful_time = decoded.last_successful_time;
+        // not part of a snapshot: a restored instance has not asked to end the run
+        self.terminate_requested = false;
         self.vars = decoded.vars;
         self.model = decoded.model;
         log.event(|| {

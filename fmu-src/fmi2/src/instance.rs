@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use crate::decl::{Causality, VarType, Variable};
 use crate::fmu_state::FmuStates;
 use crate::logging::{Logger, Status};
-use crate::model::{Model, Variables};
+use crate::model::{Model, StepOutcome, Variables};
 use crate::state::{State, check_settable};
 
 /// Why a call did not succeed; the layer logs `message` prefixed with the function name.
@@ -16,6 +16,10 @@ pub struct Failure {
     /// `Discard` or `Error`
     pub status: Status,
     pub message: String,
+    /// an `Error` that changed nothing, so the instance keeps its life-cycle state instead of
+    /// entering `error` (a calculated value read in initialization mode while the values set
+    /// so far clash: the master is still setting them)
+    pub keeps_state: bool,
 }
 
 impl Failure {
@@ -23,17 +27,39 @@ impl Failure {
         Failure {
             status: Status::Error,
             message: message.into(),
+            keeps_state: false,
         }
     }
     pub fn discard(message: impl Into<String>) -> Failure {
         Failure {
             status: Status::Discard,
             message: message.into(),
+            keeps_state: false,
+        }
+    }
+    /// An `Error` after which the instance stays in its state (see [`Failure::keeps_state`]).
+    pub fn refused(message: impl Into<String>) -> Failure {
+        Failure {
+            keeps_state: true,
+            ..Failure::error(message)
         }
     }
 }
 
 pub type Answer<T = ()> = Result<T, Failure>;
+
+/// A call that succeeded: `fmi2OK`, or `fmi2Warning` with a message to log.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Success {
+    Ok,
+    Warning(String),
+}
+
+impl From<()> for Success {
+    fn from(_: ()) -> Success {
+        Success::Ok
+    }
+}
 
 /// Communication points are compared with a relative tolerance: fmpy computes
 /// `tc = t0 + n·dt` and SSP masters accumulate `tc += h`, so the next `tc` differs from our
@@ -55,6 +81,9 @@ pub struct Instance<M: Model> {
     /// the current communication point: the next `fmi2DoStep` must start here
     pub(crate) time: f64,
     pub(crate) last_successful_time: f64,
+    /// the last step ended in [`StepOutcome::Terminate`] (answered by
+    /// `fmi2GetBooleanStatus(fmi2Terminated)`); cleared when the state changes otherwise
+    pub(crate) terminate_requested: bool,
     /// `(vr, index into TABLE)`, sorted by vr
     index: Vec<(u32, usize)>,
     resource_dir: Option<PathBuf>,
@@ -95,6 +124,7 @@ impl<M: Model> Instance<M> {
             stop_time: None,
             time: 0.0,
             last_successful_time: 0.0,
+            terminate_requested: false,
             index,
             resource_dir,
             fmu_states: FmuStates::default(),
@@ -196,16 +226,28 @@ impl<M: Model> Instance<M> {
         self.stop_time = None;
         self.time = 0.0;
         self.last_successful_time = 0.0;
+        self.terminate_requested = false;
         self.state = State::Instantiated;
         log.event(|| "reset to the start values".to_string());
         Ok(())
     }
 
     /// `fmi2Get{Real,Integer,Boolean}`: `out[i]` = value of `vrs[i]` (same length).
+    ///
+    /// In initialization mode parameters and inputs are returned as set; a calculated value
+    /// (an output, a calculated parameter, a local) needs the model built from the values set
+    /// so far. If they clash (the master set `T_max` before lowering `T_min`), the read is
+    /// refused with the model's message, but the instance stays in initialization mode so
+    /// the master can finish setting them.
     pub(crate) fn get<K: Kind>(&mut self, vrs: &[u32], out: &mut [K::C]) -> Answer {
-        if self.state == State::InitializationMode && !vrs.is_empty() {
-            // Outputs are only known once the model has seen the values set so far.
-            self.build_model()?;
+        if self.state == State::InitializationMode && vrs.iter().any(|vr| self.is_calculated(*vr))
+        {
+            self.build_model().map_err(|why| {
+                Failure::refused(format!(
+                    "{}; the instance stays in initialization mode",
+                    why.message
+                ))
+            })?;
         }
         for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
             match K::get(&self.vars, *vr) {
@@ -214,6 +256,16 @@ impl<M: Model> Instance<M> {
             }
         }
         Ok(())
+    }
+
+    /// Whether `vr` is computed by the model (not set by the master).
+    fn is_calculated(&self, vr: u32) -> bool {
+        self.variable(vr).is_some_and(|v| {
+            !matches!(
+                v.causality,
+                Causality::Parameter | Causality::Input | Causality::Independent
+            )
+        })
     }
 
     /// `fmi2Set{Real,Integer,Boolean}`: all-or-nothing. Every value is checked (known VR,
@@ -255,7 +307,7 @@ impl<M: Model> Instance<M> {
         }
         if let Some(backup) = backup {
             let verdict = match self.model.as_mut() {
-                Some(model) => model.tunables_changed(&self.vars),
+                Some(model) => model.tunables_changed(&mut self.vars),
                 None => Err("internal: no model at a communication point".to_string()),
             };
             if let Err(why) = verdict {
@@ -269,8 +321,11 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    /// `fmi2DoStep`: from `tc` (which must be the current time) to `tc + h`.
-    pub fn do_step(&mut self, tc: f64, h: f64) -> Answer {
+    /// `fmi2DoStep`: from `tc` (which must be the current time) to `tc + h`. A model's
+    /// [`StepOutcome`] maps to `Ok`, a `Warning`, or a `Discard` that leaves the instance in
+    /// `stepFailed` at the time the model reached (spec 4.2.3: the master may restore an FMU
+    /// state and retry from `tc` with a smaller step).
+    pub fn do_step(&mut self, tc: f64, h: f64) -> Answer<Success> {
         if !(h > 0.0 && h.is_finite()) {
             return Err(Failure::error(format!(
                 "communicationStepSize = {h}; it must be positive and finite"
@@ -300,14 +355,46 @@ impl<M: Model> Instance<M> {
         let Some(model) = self.model.as_mut() else {
             return Err(Failure::error("internal: no model in state stepComplete"));
         };
-        model.do_step(&mut self.vars, tc, h).map_err(|why| {
+        let outcome = model.do_step(&mut self.vars, tc, h).map_err(|why| {
             Failure::error(format!(
                 "the model failed in the step from t = {tc} to {end}: {why}"
             ))
         })?;
-        self.time = end;
-        self.last_successful_time = end;
-        Ok(())
+        let (reached, why, terminate) = match outcome {
+            StepOutcome::Ok => {
+                self.time = end;
+                self.last_successful_time = end;
+                return Ok(Success::Ok);
+            }
+            StepOutcome::Warning(why) => {
+                self.time = end;
+                self.last_successful_time = end;
+                return Ok(Success::Warning(format!(
+                    "the step from t = {tc} to {end}: {why}"
+                )));
+            }
+            StepOutcome::Discard { reached, why } => (reached, why, false),
+            StepOutcome::Terminate { reached, why } => (reached, why, true),
+        };
+        // A model reports where it stopped; anything outside the step is a model bug, and
+        // the master must not be told a time the FMU never was at.
+        let reached = if reached.is_finite() {
+            reached.clamp(tc, end)
+        } else {
+            tc
+        };
+        self.time = reached;
+        self.last_successful_time = reached;
+        self.terminate_requested = terminate;
+        self.state = State::StepFailed;
+        let next = if terminate {
+            "the model asks to end the simulation there (fmi2Terminated = true)".to_string()
+        } else {
+            format!("restore an FMU state of t = {tc} and retry with a smaller step")
+        };
+        Err(Failure::discard(format!(
+            "the step from t = {tc} to {end} was computed only up to t = {reached}: {why}; {next}"
+        )))
     }
 
     /// `fmi2GetRealStatus`.
@@ -318,10 +405,13 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    /// `fmi2GetBooleanStatus`: the FMU never asks to end the simulation.
+    /// `fmi2GetBooleanStatus`: `fmi2Terminated` is true only after a step the model ended
+    /// with [`StepOutcome::Terminate`].
     pub fn boolean_status(&self, kind: StatusKind) -> Answer<bool> {
         match kind {
-            StatusKind::Terminated => Ok(false),
+            StatusKind::Terminated => {
+                Ok(self.terminate_requested && self.state == State::StepFailed)
+            }
             other => Err(other.not_provided("fmi2Boolean")),
         }
     }

@@ -24,6 +24,27 @@ pub trait Variables: Clone + Send + 'static {
     fn load(r: &mut Reader) -> Result<Self, String>;
 }
 
+/// How a step ended that did not fail. The layer maps it to a status: `Ok` → `fmi2OK`,
+/// `Warning` → `fmi2Warning` (the step was taken, the message is logged), `Discard` and
+/// `Terminate` → `fmi2Discard` with `fmi2LastSuccessfulTime` = `reached` and the instance in
+/// `stepFailed` (spec 4.2.3); `fmi2GetBooleanStatus(fmi2Terminated)` is then false for
+/// `Discard` (retry with a smaller step after `fmi2SetFMUstate`) and true for `Terminate`.
+#[derive(Clone, Debug, PartialEq)]
+pub enum StepOutcome {
+    /// the whole step was taken
+    Ok,
+    /// the whole step was taken, but the master should hear about something
+    Warning(String),
+    /// only `[t, reached]` was computed (`reached` = t: nothing was done, the model is
+    /// unchanged); a smaller step from `t` may succeed
+    Discard { reached: f64, why: String },
+    /// the model cannot continue past `reached`: the master should end the simulation there
+    Terminate { reached: f64, why: String },
+}
+
+/// What [`Model::do_step`] returns: a [`StepOutcome`], or an error message (→ `fmi2Error`).
+pub type StepResult = Result<StepOutcome, String>;
+
 /// One FMU's behaviour. The export layer owns the life cycle, checks every call against the
 /// declaration and the FMI 2.0 state machine, and calls these methods only when legal.
 /// Errors are messages: the layer logs them and answers `fmi2Error`.
@@ -46,20 +67,27 @@ pub trait Model: Sized + Send + 'static {
     /// held over the step, and writes the outputs at `t + h` into `vars`.
     ///
     /// This is the per-step path: it should not allocate (the layer's own part does not).
-    /// An `Err` puts the instance into the error state; a panic is caught and answered with
-    /// `fmi2Fatal`.
-    fn do_step(&mut self, vars: &mut Self::Vars, t: f64, h: f64) -> Result<(), String>;
+    /// Its work must be bounded: a step beyond what the model can do in one call (its cap,
+    /// documented in docs/model.md) answers [`StepOutcome::Discard`] at once instead of
+    /// running for an unbounded time. An `Err` puts the instance into the error state; a
+    /// panic is caught and answered with `fmi2Fatal`.
+    fn do_step(&mut self, vars: &mut Self::Vars, t: f64, h: f64) -> StepResult;
 
     /// Called after tunable parameters were set at a communication point (once per
     /// `fmi2Set*` call that set any); may reject them: the layer then restores every value
-    /// of that call and answers `fmi2Error` with the message.
-    fn tunables_changed(&mut self, vars: &Self::Vars) -> Result<(), String> {
+    /// of that call and answers `fmi2Error` with the message. On success it must republish
+    /// every output that depends on the new values into `vars` (e.g. a quasi-static angle
+    /// under a new load), so a `fmi2Get*` right after the set is consistent without a step.
+    fn tunables_changed(&mut self, vars: &mut Self::Vars) -> Result<(), String> {
         let _ = vars;
         Ok(())
     }
 
     /// Appends the model's internal state (not the variables: the layer saves those).
     fn save(&self, w: &mut Writer);
-    /// Rebuilds the internal state saved by [`Model::save`].
+    /// Rebuilds the internal state saved by [`Model::save`]. The variables restored with it
+    /// are the truth (docs/architecture.md, "Restored FMU states"): a saved state whose
+    /// embedded parameters or mode disagree with `vars` must be refused with a message
+    /// naming the field, never silently preferred over them.
     fn load(vars: &Self::Vars, r: &mut Reader) -> Result<Self, String>;
 }

@@ -13,7 +13,8 @@ pub enum State {
     StepComplete,
     /// never entered: `fmi2DoStep` is synchronous and never answers `fmi2Pending`
     StepInProgress,
-    /// never entered: `fmi2DoStep` never answers `fmi2Discard`
+    /// after `fmi2DoStep` answered `fmi2Discard` (a model's `StepOutcome::Discard` or
+    /// `Terminate`): reads, status queries, FMU-state restore, Terminate, Reset
     StepFailed,
     /// never entered: there is no asynchronous step to cancel
     StepCanceled,

@@ -8,8 +8,9 @@
 
 use fmi2::decl::{DefaultExperiment, ModelDecl};
 use fmi2::snapshot::{Reader, Writer};
+use fmi2::model::{StepOutcome, StepResult};
 use fmi2::{Model, Variables};
-use sma_physics::{Mode, N_FIELDS, Params, Plant};
+use sma_physics::{Mode, N_FIELDS, Params, Plant, StepError};
 
 use crate::units;
 
@@ -29,9 +30,9 @@ fmi2::variables! {
         /// wire temperature after the transport delay: what the wire sees, degC
         T_wire_delayed: Real { vr: 14, causality: Output, variability: Continuous, initial: Calculated, unit: "degC", deps: None },
         /// Young's modulus of pure austenite E_A, Pa
-        E_A: Real { vr: 100, causality: Parameter, variability: Fixed, initial: Exact, start: 69e9, unit: "Pa", min: 0.0 },
+        E_A: Real { vr: 100, causality: Parameter, variability: Fixed, initial: Exact, start: 69e9, unit: "Pa", min: 1e6 },
         /// Young's modulus of pure martensite E_M, Pa
-        E_M: Real { vr: 101, causality: Parameter, variability: Fixed, initial: Exact, start: 30e9, unit: "Pa", min: 0.0 },
+        E_M: Real { vr: 101, causality: Parameter, variability: Fixed, initial: Exact, start: 30e9, unit: "Pa", min: 1e6 },
         /// thermal expansion coefficient of austenite, 1/degC
         alpha_A: Real { vr: 102, causality: Parameter, variability: Fixed, initial: Exact, start: 1.1e-5, unit: "1/degC" },
         /// thermal expansion coefficient of martensite, 1/degC
@@ -47,25 +48,25 @@ fmi2::variables! {
         /// reference temperature of zero thermal strain T_ref, degC
         T_ref: Real { vr: 108, causality: Parameter, variability: Fixed, initial: Exact, start: 23.0, unit: "degC" },
         /// fraction left untransformed at the finish temperatures (the 0.01 of Tanaka's law)
-        finish_fraction: Real { vr: 109, causality: Parameter, variability: Fixed, initial: Exact, start: 0.01, min: 0.0, max: 1.0 },
+        finish_fraction: Real { vr: 109, causality: Parameter, variability: Fixed, initial: Exact, start: 0.01, min: 1e-6, max: 0.5 },
         /// maximum transformation strain H (Table II), upper bound of the wire's pre-strain
-        H_max: Real { vr: 110, causality: Parameter, variability: Fixed, initial: Exact, start: 0.035, min: 0.0 },
+        H_max: Real { vr: 110, causality: Parameter, variability: Fixed, initial: Exact, start: 0.035, min: 1e-6, max: 0.2 },
         /// number of SMA tendons acting in parallel (whole number)
         n_wires: Real { vr: 111, causality: Parameter, variability: Fixed, initial: Exact, start: 2.0, min: 1.0 },
         /// wire diameter, m
-        d_wire: Real { vr: 112, causality: Parameter, variability: Fixed, initial: Exact, start: 0.0001, unit: "m", min: 0.0 },
+        d_wire: Real { vr: 112, causality: Parameter, variability: Fixed, initial: Exact, start: 0.0001, unit: "m", min: 1e-6 },
         /// wire length (stress-free austenite at T_ref), m
-        L_wire: Real { vr: 113, causality: Parameter, variability: Fixed, initial: Exact, start: 0.2762662065840509, unit: "m", min: 0.0 },
+        L_wire: Real { vr: 113, causality: Parameter, variability: Fixed, initial: Exact, start: 0.2762662065840509, unit: "m", min: 1e-6 },
         /// tendon strain with the link horizontal, relative to L_wire
         eps_horizontal: Real { vr: 114, causality: Parameter, variability: Fixed, initial: Exact, start: -0.00020967619000908204 },
         /// link mass M, kg
-        M: Real { vr: 115, causality: Parameter, variability: Fixed, initial: Exact, start: 0.03, unit: "kg", min: 0.0 },
+        M: Real { vr: 115, causality: Parameter, variability: Fixed, initial: Exact, start: 0.03, unit: "kg", min: 1e-6 },
         /// link length l (uniform rod pivoted at one end), m
-        l: Real { vr: 116, causality: Parameter, variability: Fixed, initial: Exact, start: 0.05, unit: "m", min: 0.0 },
+        l: Real { vr: 116, causality: Parameter, variability: Fixed, initial: Exact, start: 0.05, unit: "m", min: 1e-6 },
         /// tendon moment arm delta about the pivot, m
-        delta: Real { vr: 117, causality: Parameter, variability: Fixed, initial: Exact, start: 0.0065, unit: "m", min: 0.0 },
+        delta: Real { vr: 117, causality: Parameter, variability: Fixed, initial: Exact, start: 0.0065, unit: "m", min: 1e-6 },
         /// gravitational acceleration, m/s2
-        g: Real { vr: 118, causality: Parameter, variability: Fixed, initial: Exact, start: 9.81, unit: "m/s2" },
+        g: Real { vr: 118, causality: Parameter, variability: Fixed, initial: Exact, start: 9.81, unit: "m/s2", min: 1e-6 },
         /// joint damping ratio relative to the martensite wire mode (1.5: critical on the stiffer hot mode)
         zeta: Real { vr: 119, causality: Parameter, variability: Tunable, initial: Exact, start: 1.5, min: 0.0 },
         /// external torque on the joint, positive pulling the link down, N.m
@@ -150,6 +151,39 @@ pub fn params(v: &FingerVars) -> Result<Params, String> {
     Ok(p)
 }
 
+/// A saved plant carries its own copy of the parameters and the mode; the variables restored
+/// with it are the truth (docs/architecture.md, "Restored FMU states"), so any difference is
+/// refused, naming the variable.
+fn check_agrees(plant: &Plant, vars: &FingerVars) -> Result<(), String> {
+    let saved = plant.params().to_array();
+    let declared = param_array(vars);
+    let table = <FingerVars as Variables>::TABLE;
+    for (i, (a, b)) in saved.iter().zip(declared.iter()).enumerate() {
+        if a.to_bits() != b.to_bits() {
+            let name = table
+                .iter()
+                .find(|v| v.vr == PARAM_VR0 + i as u32)
+                .map_or("?", |v| v.name);
+            return Err(format!(
+                "the saved plant has {name} = {a}, but the saved variables say {b}; refusing a state that contradicts itself"
+            ));
+        }
+    }
+    let quasi = plant.mode() == Mode::QuasiStatic;
+    if quasi != vars.quasi_static {
+        return Err(format!(
+            "the saved plant is in {} mode, but the saved variables say quasi_static = {}; refusing a state that contradicts itself",
+            if quasi { "quasi-static" } else { "dynamic" },
+            vars.quasi_static
+        ));
+    }
+    Ok(())
+}
+
+/// Value reference of the first physics parameter; they follow in `sma_physics::FIELDS`
+/// order (checked by a unit test).
+const PARAM_VR0: u32 = 100;
+
 /// The finger plant behind SmaFinger.fmu.
 pub struct Finger {
     plant: Plant,
@@ -185,18 +219,29 @@ impl Model for Finger {
         Ok(finger)
     }
 
-    fn do_step(&mut self, vars: &mut FingerVars, _t: f64, h: f64) -> Result<(), String> {
-        self.plant
-            .advance(vars.T_wire, h)
-            .map_err(|e| e.to_string())?;
-        self.publish(vars);
-        Ok(())
+    fn do_step(&mut self, vars: &mut FingerVars, t: f64, h: f64) -> StepResult {
+        match self.plant.advance(vars.T_wire, h) {
+            Ok(()) => {
+                self.publish(vars);
+                Ok(StepOutcome::Ok)
+            }
+            // Refused before any work: the plant is still at t, a smaller step will do.
+            Err(e @ StepError::TooLong { .. }) => Ok(StepOutcome::Discard {
+                reached: t,
+                why: e.to_string(),
+            }),
+            Err(e) => Err(e.to_string()),
+        }
     }
 
-    fn tunables_changed(&mut self, vars: &FingerVars) -> Result<(), String> {
+    fn tunables_changed(&mut self, vars: &mut FingerVars) -> Result<(), String> {
         self.plant
             .set_params(params(vars)?)
-            .map_err(|e| e.to_string())
+            .map_err(|e| e.to_string())?;
+        // In quasi-static mode the angle jumps to the new equilibrium; stress and force
+        // follow the angle in both modes.
+        self.publish(vars);
+        Ok(())
     }
 
     fn save(&self, w: &mut Writer) {
@@ -205,8 +250,9 @@ impl Model for Finger {
         w.blob(&bytes);
     }
 
-    fn load(_vars: &FingerVars, r: &mut Reader) -> Result<Finger, String> {
+    fn load(vars: &FingerVars, r: &mut Reader) -> Result<Finger, String> {
         let plant = Plant::load(r.blob()?).map_err(|e| e.to_string())?;
+        check_agrees(&plant, vars)?;
         Ok(Finger { plant })
     }
 }
@@ -247,6 +293,40 @@ mod tests {
                 Some(field.unit)
             };
             assert_eq!(unit, expected, "{} vs {}", var.name, field.name);
+        }
+    }
+
+    /// Each parameter the physics requires to be > 0 (or in an open interval) declares a
+    /// range inside what the validation accepts, so a master reading modelDescription.xml is
+    /// never refused a declared value by a per-field rule.
+    #[test]
+    fn declared_ranges_lie_within_what_validation_accepts() {
+        let table = <FingerVars as Variables>::TABLE;
+        let positive = ["E_A", "E_M", "H_max", "finish_fraction", "d_wire", "L_wire", "M", "l", "delta", "g"];
+        for name in positive {
+            let var = table.iter().find(|v| v.name == name).expect(name);
+            let VarType::Real { min, .. } = var.ty else {
+                panic!("{name} must be Real")
+            };
+            assert!(min.is_some_and(|m| m > 0.0), "{name}: declared min {min:?} must be > 0");
+        }
+        // At each declared bound the field's own rule holds (only relational rules remain).
+        let check = |name: &str, value: f64| {
+            let mut v = FingerVars::start();
+            let vr = table.iter().find(|x| x.name == name).expect(name).vr;
+            assert!(v.set_real(vr, value));
+            let field = sma_physics::FIELDS[(vr - PARAM_VR0) as usize].name;
+            if let Err(e) = Params::from_array(&param_array(&v)).validate() {
+                // a relational rule (`other`) or a derived quantity may still refuse it
+                assert!(e.field != field || e.other.is_some(), "{name} = {value}: {e}");
+            }
+        };
+        for var in table {
+            if let VarType::Real { min, max, .. } = var.ty
+                && (PARAM_VR0..PARAM_VR0 + N_FIELDS as u32).contains(&var.vr)
+            {
+                min.into_iter().chain(max).for_each(|b| check(var.name, b));
+            }
         }
     }
 

@@ -7,8 +7,9 @@
 
 use fmi2::decl::{DefaultExperiment, ModelDecl};
 use fmi2::snapshot::{Reader, Writer};
+use fmi2::model::{StepOutcome, StepResult};
 use fmi2::{Model, Variables};
-use sma_control::pid::{PidInputs, PidState};
+use sma_control::pid::{PidError, PidInputs, PidState};
 use sma_control::{FeedForward, Pid, PidParams, tuned_gains};
 use sma_physics::{Params, statics, table1};
 
@@ -137,14 +138,26 @@ impl Model for PidController {
         Ok(PidController { pid, map })
     }
 
-    fn do_step(&mut self, vars: &mut PidVars, t: f64, h: f64) -> Result<(), String> {
+    fn do_step(&mut self, vars: &mut PidVars, t: f64, h: f64) -> StepResult {
         let inputs = self.inputs(vars);
-        vars.T_cmd = self.pid.advance(t, h, inputs).map_err(|e| e.to_string())?;
+        vars.T_cmd = match self.pid.advance(t, h, inputs) {
+            Ok(cmd) => cmd,
+            // Refused before any sample: the controller is still at t.
+            Err(e @ PidError::TooManySamples { .. }) => {
+                return Ok(StepOutcome::Discard {
+                    reached: t,
+                    why: e.to_string(),
+                });
+            }
+            Err(e) => return Err(e.to_string()),
+        };
         vars.T_ff = inputs.feedforward;
-        Ok(())
+        Ok(StepOutcome::Ok)
     }
 
-    fn tunables_changed(&mut self, vars: &PidVars) -> Result<(), String> {
+    /// T_cmd and T_ff are held between samples, so new gains act at the next sample and
+    /// there is nothing to republish.
+    fn tunables_changed(&mut self, vars: &mut PidVars) -> Result<(), String> {
         self.pid
             .set_params(pid_params(vars))
             .map_err(|e| e.to_string())

@@ -7,8 +7,9 @@
 
 use fmi2::decl::{DefaultExperiment, ModelDecl};
 use fmi2::snapshot::{Reader, Writer};
+use fmi2::model::{StepOutcome, StepResult};
 use fmi2::{Model, Variables};
-use sma_thermal::{Drive, ThermalParams, WireThermal};
+use sma_thermal::{Drive, ThermalError, ThermalParams, WireThermal};
 
 use crate::units;
 
@@ -28,17 +29,17 @@ fmi2::variables! {
         /// current actually flowing (the input, or what the driver delivers), A
         i_wire: Real { vr: 13, causality: Output, variability: Continuous, initial: Calculated, unit: "A", deps: None },
         /// wire diameter, m
-        d_wire: Real { vr: 100, causality: Parameter, variability: Fixed, initial: Exact, start: 0.0001, unit: "m", min: 0.0 },
+        d_wire: Real { vr: 100, causality: Parameter, variability: Fixed, initial: Exact, start: 0.0001, unit: "m", min: 1e-6 },
         /// wire length, m
-        L_wire: Real { vr: 101, causality: Parameter, variability: Fixed, initial: Exact, start: 0.27627, unit: "m", min: 0.0 },
+        L_wire: Real { vr: 101, causality: Parameter, variability: Fixed, initial: Exact, start: 0.27627, unit: "m", min: 1e-6 },
         /// electrical resistivity, Ohm.m
-        resistivity: Real { vr: 102, causality: Parameter, variability: Fixed, initial: Exact, start: 1.0e-6, unit: "Ohm.m", min: 0.0 },
+        resistivity: Real { vr: 102, causality: Parameter, variability: Fixed, initial: Exact, start: 1.0e-6, unit: "Ohm.m", min: 1e-9 },
         /// mass density, kg/m3
-        density: Real { vr: 103, causality: Parameter, variability: Fixed, initial: Exact, start: 6450.0, unit: "kg/m3", min: 0.0 },
+        density: Real { vr: 103, causality: Parameter, variability: Fixed, initial: Exact, start: 6450.0, unit: "kg/m3", min: 1.0 },
         /// specific heat capacity, J/(kg.K)
-        heat_capacity: Real { vr: 104, causality: Parameter, variability: Fixed, initial: Exact, start: 837.0, unit: "J/(kg.K)", min: 0.0 },
+        heat_capacity: Real { vr: 104, causality: Parameter, variability: Fixed, initial: Exact, start: 837.0, unit: "J/(kg.K)", min: 1.0 },
         /// convection coefficient to the air (still air ~137; airflow raises it), W/(m2.K)
-        h_conv: Real { vr: 105, causality: Parameter, variability: Tunable, initial: Exact, start: 137.0, unit: "W/(m2.K)", min: 0.0 },
+        h_conv: Real { vr: 105, causality: Parameter, variability: Tunable, initial: Exact, start: 137.0, unit: "W/(m2.K)", min: 1e-3 },
         /// ambient air temperature, degC
         T_ambient: Real { vr: 106, causality: Parameter, variability: Tunable, initial: Exact, start: 23.0, unit: "degC" },
         /// latent heat of the transformation, J/kg
@@ -52,11 +53,11 @@ fmi2::variables! {
         /// martensite finish temperature (latent heat band), degC
         M_f: Real { vr: 111, causality: Parameter, variability: Fixed, initial: Exact, start: 25.0, unit: "degC" },
         /// fraction left untransformed at the finish temperatures
-        finish_fraction: Real { vr: 112, causality: Parameter, variability: Fixed, initial: Exact, start: 0.01, min: 0.0, max: 1.0 },
+        finish_fraction: Real { vr: 112, causality: Parameter, variability: Fixed, initial: Exact, start: 0.01, min: 1e-6, max: 0.5 },
         /// driver mode: largest current the source delivers, A
-        i_max: Real { vr: 113, causality: Parameter, variability: Tunable, initial: Exact, start: 0.5, unit: "A", min: 0.0 },
+        i_max: Real { vr: 113, causality: Parameter, variability: Tunable, initial: Exact, start: 0.5, unit: "A", min: 1e-6 },
         /// driver mode: time constant of the unsaturated approach to T_cmd, s
-        tau_drive: Real { vr: 114, causality: Parameter, variability: Tunable, initial: Exact, start: 0.4, unit: "s", min: 0.0 },
+        tau_drive: Real { vr: 114, causality: Parameter, variability: Tunable, initial: Exact, start: 0.4, unit: "s", min: 1e-3 },
         /// wire temperature at the start time, degC
         T_wire0: Real { vr: 115, causality: Parameter, variability: Fixed, initial: Exact, start: 23.0, unit: "degC" },
         /// drive the wire by the temperature command T_cmd instead of the current input
@@ -99,7 +100,14 @@ pub static GUID: [u8; 39] = fmi2::decl::guid(&DECL);
 
 /// The thermal parameters the variables describe, validated.
 pub fn params(v: &ThermalVars) -> Result<ThermalParams, String> {
-    let p = ThermalParams {
+    let p = unvalidated_params(v);
+    p.validate().map_err(|e| e.to_string())?;
+    Ok(p)
+}
+
+/// The thermal parameters the variables describe, as they are.
+fn unvalidated_params(v: &ThermalVars) -> ThermalParams {
+    ThermalParams {
         diameter: v.d_wire,
         length: v.L_wire,
         resistivity: v.resistivity,
@@ -116,9 +124,7 @@ pub fn params(v: &ThermalVars) -> Result<ThermalParams, String> {
         finish_fraction: v.finish_fraction,
         i_max: v.i_max,
         tau_drive: v.tau_drive,
-    };
-    p.validate().map_err(|e| e.to_string())?;
-    Ok(p)
+    }
 }
 
 /// The wire behind SmaWireThermal.fmu.
@@ -156,20 +162,30 @@ impl Model for WireThermalModel {
         Ok(model)
     }
 
-    fn do_step(&mut self, vars: &mut ThermalVars, _t: f64, h: f64) -> Result<(), String> {
-        self.wire
-            .advance(Self::drive(vars), h)
-            .map_err(|e| e.to_string())?;
-        self.publish(vars);
-        Ok(())
+    fn do_step(&mut self, vars: &mut ThermalVars, t: f64, h: f64) -> StepResult {
+        match self.wire.advance(Self::drive(vars), h) {
+            Ok(()) => {
+                self.publish(vars);
+                Ok(StepOutcome::Ok)
+            }
+            // Refused before any work (e.g. tau_drive made tiny mid-run): still at t.
+            Err(e @ ThermalError::StepTooLong { .. }) => Ok(StepOutcome::Discard {
+                reached: t,
+                why: e.to_string(),
+            }),
+            Err(e) => Err(e.to_string()),
+        }
     }
 
-    fn tunables_changed(&mut self, vars: &ThermalVars) -> Result<(), String> {
+    fn tunables_changed(&mut self, vars: &mut ThermalVars) -> Result<(), String> {
         // Same temperature and phase state, new coefficients.
         let state = self.wire.save();
         let mut wire = WireThermal::new(params(vars)?, vars.T_wire).map_err(|e| e.to_string())?;
         wire.load(&state).map_err(|e| e.to_string())?;
         self.wire = wire;
+        // Temperature, resistance and current are state or fixed: the outputs stay what
+        // they were; republished so that stays true if an output ever depends on a tunable.
+        self.publish(vars);
         Ok(())
     }
 
@@ -197,6 +213,66 @@ mod tests {
     fn start_values_are_the_default_wire() {
         let p = params(&ThermalVars::start()).expect("valid");
         assert_eq!(p, ThermalParams::default());
+    }
+
+    /// Each parameter the wire requires to be > 0 declares a positive minimum, and at
+    /// every declared bound the field's own rule holds.
+    #[test]
+    fn declared_ranges_lie_within_what_validation_accepts() {
+        use fmi2::decl::{Causality, VarType};
+        let table = <ThermalVars as Variables>::TABLE;
+        let positive = [
+            "d_wire", "L_wire", "resistivity", "density", "heat_capacity", "h_conv", "i_max",
+            "tau_drive", "finish_fraction",
+        ];
+        for name in positive {
+            let var = table.iter().find(|v| v.name == name).expect(name);
+            let VarType::Real { min, .. } = var.ty else {
+                panic!("{name} must be Real")
+            };
+            assert!(min.is_some_and(|m| m > 0.0), "{name}: declared min {min:?} must be > 0");
+        }
+        for var in table {
+            if let VarType::Real { min, max, .. } = var.ty
+                && var.causality == Causality::Parameter
+            {
+                for bound in min.into_iter().chain(max) {
+                    let mut v = ThermalVars::start();
+                    assert!(v.set_real(var.vr, bound));
+                    let per_field = matches!(
+                        unvalidated_params(&v).validate().err(),
+                        Some(
+                            ThermalError::NotPositive { .. }
+                                | ThermalError::FinishFraction(_)
+                                | ThermalError::NegativeLatentHeat(_)
+                        )
+                    );
+                    assert!(!per_field, "{} = {bound}: {:?}", var.name, params(&v).err());
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_step_beyond_the_substep_cap_is_a_discard_before_any_work() {
+        let mut v = ThermalVars::start();
+        v.driver = true;
+        v.T_cmd = 80.0;
+        let mut m = WireThermalModel::initialize(&mut v, 0.0).expect("valid");
+        v.tau_drive = 1e-3;
+        m.tunables_changed(&mut v).expect("valid");
+        let before = m.wire.save();
+        let outcome = m.do_step(&mut v, 0.0, 10.0).expect("not an error");
+        assert!(
+            matches!(outcome, StepOutcome::Discard { reached, .. } if reached == 0.0),
+            "{outcome:?}"
+        );
+        assert_eq!(m.wire.save(), before);
+        // a normal step at the default tau_drive is far inside the cap
+        let mut v = ThermalVars::start();
+        v.driver = true;
+        let mut m = WireThermalModel::initialize(&mut v, 0.0).expect("valid");
+        assert_eq!(m.do_step(&mut v, 0.0, 10.0), Ok(StepOutcome::Ok));
     }
 
     #[test]

@@ -40,5 +40,5 @@ pub use model::DT_MAX;
 pub use params::{
     FIELDS, FieldInfo, FingerParams, N_FIELDS, ParamError, Params, RATE_MAX, SmaParams, WireParams,
 };
-pub use plant::{H_MAX, Mode, Outputs, Plant, StepError, T_MAX, T_MIN};
+pub use plant::{H_MAX, MAX_SUBSTEPS, Mode, Outputs, Plant, StepError, T_MAX, T_MIN};
 pub use snapshot::{SNAPSHOT_VERSION, StateError};

@@ -438,8 +438,8 @@ impl Params {
                 "must lie in (0, 1)",
             ));
         }
-        if !(s.h_max > 0.0 && s.h_max < 0.2) {
-            return Err(err("sma.h_max", s.h_max, "must lie in (0, 0.2)"));
+        if !(s.h_max > 0.0 && s.h_max <= 0.2) {
+            return Err(err("sma.h_max", s.h_max, "must lie in (0, 0.2]"));
         }
         let w = &self.wire;
         if !(w.count >= 1.0 && w.count <= 1000.0 && w.count.fract() == 0.0) {

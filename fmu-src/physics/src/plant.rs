@@ -13,9 +13,15 @@ pub const T_MIN: f64 = -273.15;
 /// intermediate product finite).
 pub const T_MAX: f64 = 1.0e4;
 
-/// Longest accepted step, s. The work per step grows with h (4000 substeps per simulated
-/// second in dynamic mode), so this bounds the time one call can take.
+/// Longest accepted step, s (quasi-static mode, whose work does not grow with h).
 pub const H_MAX: f64 = 1.0e4;
+
+/// Most RK4 substeps one `advance` may take in dynamic mode. The substep is at most
+/// 0.25 ms (4000 per simulated second at the default parameters) and at least 25 µs (the
+/// [`crate::params::RATE_MAX`] floor), so this allows steps of 250 s at the defaults and
+/// 25 s for the stiffest accepted set: far beyond any communication step a master uses
+/// (1 ms..10 s), while one call stays below ~0.1 s of work (docs/model.md, "Work per step").
+pub const MAX_SUBSTEPS: f64 = 1.0e6;
 
 /// How the link responds to the tendon force.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -45,12 +51,14 @@ pub struct Outputs {
     pub strain: f64,
 }
 
-/// Why a step was refused. The plant is unchanged when `InvalidStep` or
+/// Why a step was refused. The plant is unchanged when `InvalidStep`, `TooLong` or
 /// `InvalidTemperature` is returned.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum StepError {
-    /// step size not finite, not positive or above [`H_MAX`], s
+    /// step size not finite or not positive, s
     InvalidStep(f64),
+    /// a step longer than [`Plant::max_step`] (`max`), s: a smaller one would be taken
+    TooLong { h: f64, max: f64 },
     /// temperature NaN, infinite or outside [`T_MIN`, `T_MAX`], °C
     InvalidTemperature(f64),
     /// the state became non-finite (not reachable with validated parameters; sticky)
@@ -61,8 +69,12 @@ impl fmt::Display for StepError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             StepError::InvalidStep(h) => {
-                write!(f, "invalid step size h = {h} s: must be > 0 and ≤ {H_MAX}")
+                write!(f, "invalid step size h = {h} s: must be finite and > 0")
             }
+            StepError::TooLong { h, max } => write!(
+                f,
+                "step h = {h} s is longer than the largest step this plant takes in one call, {max} s ({MAX_SUBSTEPS:e} substeps)"
+            ),
             StepError::InvalidTemperature(t) => {
                 write!(
                     f,
@@ -140,8 +152,12 @@ impl Plant {
     /// [t, t + h). Internally steps to every delayed-input breakpoint, so the result does not
     /// depend on how a run is cut into calls. Never allocates.
     pub fn advance(&mut self, t_wire: f64, h: f64) -> Result<(), StepError> {
-        if !(h > 0.0 && h <= H_MAX) {
+        if !(h > 0.0 && h.is_finite()) {
             return Err(StepError::InvalidStep(h));
+        }
+        let max = self.max_step();
+        if h > max {
+            return Err(StepError::TooLong { h, max });
         }
         if !temperature_ok(t_wire) {
             return Err(StepError::InvalidTemperature(t_wire));
@@ -264,6 +280,15 @@ impl Plant {
     /// the delay has been exact).
     pub fn delay_merges(&self) -> u64 {
         self.delay.merges()
+    }
+
+    /// Longest step one [`Plant::advance`] takes, s: [`MAX_SUBSTEPS`] substeps in dynamic
+    /// mode, never more than [`H_MAX`].
+    pub fn max_step(&self) -> f64 {
+        match self.mode {
+            Mode::Dynamic => (MAX_SUBSTEPS * self.model.dt_max).min(H_MAX),
+            Mode::QuasiStatic => H_MAX,
+        }
     }
 
     /// Largest internal substep used in dynamic mode, s.

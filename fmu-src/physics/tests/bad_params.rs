@@ -147,13 +147,23 @@ fn bad_steps_are_refused_and_leave_the_plant_unchanged() {
         f64::NAN,
         f64::INFINITY,
         f64::NEG_INFINITY,
-        f64::MAX,
     ] {
         assert_eq!(
             plant
                 .advance(50.0, h)
                 .map_err(|e| matches!(e, StepError::InvalidStep(_))),
             Err(true),
+            "h = {h}"
+        );
+    }
+    // Finite but beyond the largest step: refused before any work, as too long.
+    for h in [f64::MAX, 1e4, plant.max_step() * 1.000_001] {
+        assert_eq!(
+            plant.advance(50.0, h),
+            Err(StepError::TooLong {
+                h,
+                max: plant.max_step()
+            }),
             "h = {h}"
         );
     }
@@ -207,4 +217,14 @@ fn set_params_accepts_tunables_and_refuses_fixed_fields() {
         0.2,
         "unchanged after a refusal"
     );
+}
+
+#[test]
+fn the_step_cap_leaves_room_for_every_normal_step() {
+    // At the defaults the cap is 1e6 substeps of 0.25 ms: 250 s, far above a 10 s step.
+    let mut plant = Plant::new(Params::calibrated(), Mode::Dynamic, 33.0).unwrap();
+    assert!((plant.max_step() - 250.0).abs() < 1e-9, "{}", plant.max_step());
+    plant.advance(80.0, 10.0).unwrap();
+    let quasi = Plant::new(Params::calibrated(), Mode::QuasiStatic, 33.0).unwrap();
+    assert_eq!(quasi.max_step(), sma_physics::H_MAX);
 }

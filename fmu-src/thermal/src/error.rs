@@ -25,6 +25,8 @@ pub enum ThermalError {
     FinishFraction(f64),
     /// a communication step that is negative or not finite, s
     BadStep(f64),
+    /// a step longer than the wire takes in one call (`max`, see `WireThermal::max_step`), s
+    StepTooLong { h: f64, max: f64 },
     /// a saved state of the wrong length, bytes
     StateLength { expected: usize, got: usize },
     /// a saved state that does not start with this crate's tag
@@ -62,6 +64,12 @@ impl fmt::Display for ThermalError {
             ThermalError::BadStep(h) => {
                 write!(f, "communication step must be finite and >= 0 s, got {h}")
             }
+            ThermalError::StepTooLong { h, max } => write!(
+                f,
+                "step h = {h} s is longer than the largest step the wire takes in one call, {max} s ({:e} substeps of at most {} s)",
+                crate::wire::MAX_SUBSTEPS,
+                max / crate::wire::MAX_SUBSTEPS
+            ),
             ThermalError::StateLength { expected, got } => write!(
                 f,
                 "saved wire state must be {expected} bytes, got {got} ({})",

@@ -40,6 +40,12 @@ pub struct ThermalOutputs {
 /// Substeps per shortest time constant; RK4's error then scales as (1/200)⁴.
 const SUBSTEPS_PER_TAU: f64 = 200.0;
 
+/// Most RK4 substeps one [`WireThermal::advance`] may take. At the default wire the substep
+/// is 2 ms in driver mode (τ_d = 0.4 s) and 4.9 ms with latent heat, so this allows single
+/// steps of 2000 s and more, far beyond a master's 1 ms..10 s, while bounding one call to
+/// ~0.1 s of work even when τ_d is made tiny mid-run (docs/model.md, "Work per step").
+pub const MAX_SUBSTEPS: f64 = 1.0e6;
+
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WireThermal {
     params: ThermalParams,
@@ -107,11 +113,27 @@ impl WireThermal {
         }
     }
 
+    /// Longest step one [`WireThermal::advance`] takes with this kind of input, s
+    /// ([`MAX_SUBSTEPS`] substeps; unbounded where the step is solved exactly).
+    pub fn max_step(&self, input: Drive) -> f64 {
+        match input {
+            Drive::Current(_) if !self.params.latent_heat_enabled => f64::INFINITY,
+            Drive::Current(_) => MAX_SUBSTEPS * self.max_substep_current,
+            Drive::Temperature(_) => MAX_SUBSTEPS * self.max_substep_driver,
+        }
+    }
+
     /// Advances the wire by `h` seconds with `input` held. `h = 0` only refreshes the
     /// current for a new input (the driver's current depends on T_cmd without delay).
+    /// A step beyond [`WireThermal::max_step`] is refused before any work
+    /// ([`ThermalError::StepTooLong`]), leaving the wire unchanged.
     pub fn advance(&mut self, input: Drive, h: f64) -> Result<(), ThermalError> {
         if !(h.is_finite() && h >= 0.0) {
             return Err(ThermalError::BadStep(h));
+        }
+        let max = self.max_step(input);
+        if h > max {
+            return Err(ThermalError::StepTooLong { h, max });
         }
         match input {
             Drive::Current(i) => {

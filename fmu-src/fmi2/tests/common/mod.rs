@@ -15,6 +15,7 @@ use std::sync::Mutex;
 
 use fmi2::Variables;
 use fmi2::abi::*;
+use fmi2::model::{StepOutcome, StepResult};
 use fmi2::decl::{DefaultExperiment, ModelDecl, Unit};
 use fmi2::snapshot::{Reader, Writer};
 
@@ -48,9 +49,11 @@ fmi2::variables! {
         /// number of steps taken
         steps: Integer { vr: VR_STEPS, causality: Output, variability: Discrete,
                          initial: Calculated },
-        /// test hook: 1 = the step fails, 2 = the step panics
+        /// test hook: 1 = the step fails, 2 = the step panics, 3 = only the first half of the
+        /// step is taken (Discard), 4 = the step is taken with a warning, 5 = the first half is
+        /// taken and the model asks to terminate
         fault: Integer { vr: VR_FAULT, causality: Input, variability: Discrete, start: 0,
-                         min: 0, max: 2 },
+                         min: 0, max: 5 },
     }
 }
 
@@ -109,22 +112,34 @@ impl fmi2::Model for Lag {
         Ok(Lag { steps: 0 })
     }
 
-    fn do_step(&mut self, vars: &mut LagVars, _t: f64, h: f64) -> Result<(), String> {
-        match vars.fault {
+    fn do_step(&mut self, vars: &mut LagVars, t: f64, h: f64) -> StepResult {
+        let taken = match vars.fault {
             1 => return Err("injected failure".into()),
             2 => panic!("injected panic"),
-            _ => {}
-        }
+            3 | 5 => 0.5 * h,
+            _ => h,
+        };
         if !vars.hold {
             let target = vars.k * vars.u;
-            vars.y = target + (vars.y - target) * (-h / vars.tau).exp();
+            vars.y = target + (vars.y - target) * (-taken / vars.tau).exp();
         }
         self.steps += 1;
         vars.steps = self.steps;
-        Ok(())
+        Ok(match vars.fault {
+            3 => StepOutcome::Discard {
+                reached: t + taken,
+                why: "injected discard".into(),
+            },
+            4 => StepOutcome::Warning("injected warning".into()),
+            5 => StepOutcome::Terminate {
+                reached: t + taken,
+                why: "injected end".into(),
+            },
+            _ => StepOutcome::Ok,
+        })
     }
 
-    fn tunables_changed(&mut self, vars: &LagVars) -> Result<(), String> {
+    fn tunables_changed(&mut self, vars: &mut LagVars) -> Result<(), String> {
         if vars.k == 0.0 {
             Err("k must not be 0".into())
         } else {
