@@ -41,13 +41,19 @@ pub struct PidParams {
 #[derive(Clone, Debug, PartialEq)]
 pub enum PidError {
     NotFinite(&'static str),
-    LimitsReversed { t_min: f64, t_max: f64 },
+    LimitsReversed {
+        t_min: f64,
+        t_max: f64,
+    },
     NegativeFilter(f64),
     NonPositiveSamplePeriod(f64),
     BadInput(&'static str),
     /// a step that spans more than [`MAX_SAMPLES_PER_STEP`] samples: `h` and the longest
     /// step that would be taken, s
-    TooManySamples { h: f64, max: f64 },
+    TooManySamples {
+        h: f64,
+        max: f64,
+    },
 }
 
 impl fmt::Display for PidError {
@@ -356,14 +362,16 @@ mod tests {
             ..params()
         };
         let mut pid = Pid::new(p, 0.0, 23.0).expect("valid");
-        pid.advance(0.0, 1e-3, inputs(10.0, 15.0)).expect("1000 samples");
+        pid.advance(0.0, 1e-3, inputs(10.0, 15.0))
+            .expect("1000 samples");
         let before = *pid.state();
         let e = pid.advance(1e-3, 10.0, inputs(10.0, 15.0));
         assert_eq!(e, Err(PidError::TooManySamples { h: 10.0, max: 1.0 }));
         assert_eq!(*pid.state(), before, "no sample was taken");
         // the cap never bites at the default 10 ms period, even for a 10^3 s step
         let mut pid = Pid::new(params(), 0.0, 23.0).expect("valid");
-        pid.advance(0.0, 1e3, inputs(10.0, 15.0)).expect("10^5 samples");
+        pid.advance(0.0, 1e3, inputs(10.0, 15.0))
+            .expect("10^5 samples");
     }
 
     #[test]

@@ -418,18 +418,18 @@ mod tests {
     static CATS_B: [(&str, &str); 1] = [("logStatusError", "events")];
     const Y: Variable = Variable {
         name: "y",
-            vr: 1,
-            description: "output",
-            causality: Causality::Output,
-            variability: Variability::Continuous,
-            initial: None,
-            ty: VarType::Real {
-                start: None,
-                unit: None,
-                min: None,
-                max: None,
-            },
-            dependencies: Dependencies::On(&[0]),
+        vr: 1,
+        description: "output",
+        causality: Causality::Output,
+        variability: Variability::Continuous,
+        initial: None,
+        ty: VarType::Real {
+            start: None,
+            unit: None,
+            min: None,
+            max: None,
+        },
+        dependencies: Dependencies::On(&[0]),
     };
     static OUT_ON_U: [Variable; 2] = [U, Y];
     static OUT_NONE: [Variable; 2] = [
@@ -453,9 +453,27 @@ mod tests {
         let base = decl("1");
         let g = guid(&base);
         let variants: [(&str, ModelDecl); 8] = [
-            ("unit exponent", ModelDecl { units: &UNITS_M, ..base }),
-            ("unit factor", ModelDecl { units: &UNITS_MS, ..base }),
-            ("log category", ModelDecl { log_categories: &CATS_B, ..base }),
+            (
+                "unit exponent",
+                ModelDecl {
+                    units: &UNITS_M,
+                    ..base
+                },
+            ),
+            (
+                "unit factor",
+                ModelDecl {
+                    units: &UNITS_MS,
+                    ..base
+                },
+            ),
+            (
+                "log category",
+                ModelDecl {
+                    log_categories: &CATS_B,
+                    ..base
+                },
+            ),
             (
                 "default stop time",
                 ModelDecl {
@@ -476,16 +494,43 @@ mod tests {
                     ..base
                 },
             ),
-            ("dependencies = all", ModelDecl { variables: &OUT_ALL, ..base }),
-            ("dependencies = none", ModelDecl { variables: &OUT_NONE, ..base }),
-            ("dependencies = [u]", ModelDecl { variables: &OUT_ON_U, ..base }),
+            (
+                "dependencies = all",
+                ModelDecl {
+                    variables: &OUT_ALL,
+                    ..base
+                },
+            ),
+            (
+                "dependencies = none",
+                ModelDecl {
+                    variables: &OUT_NONE,
+                    ..base
+                },
+            ),
+            (
+                "dependencies = [u]",
+                ModelDecl {
+                    variables: &OUT_ON_U,
+                    ..base
+                },
+            ),
         ];
-        let with_units = ModelDecl { units: &UNITS_S, ..base };
-        let with_cats = ModelDecl { log_categories: &CATS_A, ..base };
+        let with_units = ModelDecl {
+            units: &UNITS_S,
+            ..base
+        };
+        let with_cats = ModelDecl {
+            log_categories: &CATS_A,
+            ..base
+        };
         let mut seen = vec![g, guid(&with_units), guid(&with_cats)];
         for (what, d) in variants {
             let gv = guid(&d);
-            assert!(!seen.contains(&gv), "changing the {what} did not change the GUID");
+            assert!(
+                !seen.contains(&gv),
+                "changing the {what} did not change the GUID"
+            );
             seen.push(gv);
         }
         // capability flags
@@ -503,6 +548,12 @@ mod tests {
         }
         assert_eq!(guid_with_flags(&base, &flags), g);
         // documentation alone does not
-        assert_eq!(guid(&ModelDecl { description: "other words", ..base }), g);
+        assert_eq!(
+            guid(&ModelDecl {
+                description: "other words",
+                ..base
+            }),
+            g
+        );
     }
 }

@@ -240,8 +240,7 @@ impl<M: Model> Instance<M> {
     /// refused with the model's message, but the instance stays in initialization mode so
     /// the master can finish setting them.
     pub(crate) fn get<K: Kind>(&mut self, vrs: &[u32], out: &mut [K::C]) -> Answer {
-        if self.state == State::InitializationMode && vrs.iter().any(|vr| self.is_calculated(*vr))
-        {
+        if self.state == State::InitializationMode && vrs.iter().any(|vr| self.is_calculated(*vr)) {
             self.build_model().map_err(|why| {
                 Failure::refused(format!(
                     "{}; the instance stays in initialization mode",

@@ -19,10 +19,19 @@ fn a_discarded_step_stops_at_the_time_reached_and_a_retry_from_a_saved_state_suc
     let before = get_state(&fmu);
     assert_eq!(fmu.set_integer(VR_FAULT, 3), fmi2OK);
     assert_eq!(fmu.step(0.0, 0.2), fmi2Discard);
-    let log = fmu.log.expect(fmi2Discard, "computed only up to t = 0.1: injected discard");
-    assert!(log.iter().any(|e| e.category == "logStatusDiscard"), "{log:#?}");
+    let log = fmu
+        .log
+        .expect(fmi2Discard, "computed only up to t = 0.1: injected discard");
+    assert!(
+        log.iter().any(|e| e.category == "logStatusDiscard"),
+        "{log:#?}"
+    );
     assert_eq!(fmu.last_successful_time(), (fmi2OK, 0.1));
-    assert_eq!(terminated(&fmu), (fmi2OK, false), "a discard is not a request to stop");
+    assert_eq!(
+        terminated(&fmu),
+        (fmi2OK, false),
+        "a discard is not a request to stop"
+    );
     // The outputs are those of the time reached.
     let y = fmu.real(VR_Y);
     assert!((y - (1.0 - (-0.1f64 / 0.5).exp())).abs() < 1e-12, "{y}");
@@ -44,7 +53,11 @@ fn terminate_requests_are_a_discard_with_fmi2_terminated() {
     assert_eq!(fmu.step(0.0, 1.0), fmi2Discard);
     assert_eq!(terminated(&fmu), (fmi2OK, true));
     assert_eq!(fmu.last_successful_time(), (fmi2OK, 0.5));
-    assert_eq!(fmu.terminate(), fmi2OK, "Terminate is allowed in stepFailed");
+    assert_eq!(
+        fmu.terminate(),
+        fmi2OK,
+        "Terminate is allowed in stepFailed"
+    );
 }
 
 #[test]
@@ -53,11 +66,21 @@ fn a_warning_step_is_taken_and_its_message_logged() {
     fmu.init(0.0, None);
     assert_eq!(fmu.set_integer(VR_FAULT, 4), fmi2OK);
     assert_eq!(fmu.step(0.0, 0.1), fmi2Warning);
-    let log = fmu.log.expect(fmi2Warning, "fmi2DoStep: the step from t = 0 to 0.1: injected warning");
-    assert!(log.iter().any(|e| e.category == "logStatusWarning"), "{log:#?}");
+    let log = fmu.log.expect(
+        fmi2Warning,
+        "fmi2DoStep: the step from t = 0 to 0.1: injected warning",
+    );
+    assert!(
+        log.iter().any(|e| e.category == "logStatusWarning"),
+        "{log:#?}"
+    );
     assert_eq!(fmu.last_successful_time(), (fmi2OK, 0.1));
     assert_eq!(fmu.set_integer(VR_FAULT, 0), fmi2OK);
-    assert_eq!(fmu.step(0.1, 0.1), fmi2OK, "still stepComplete after a warning");
+    assert_eq!(
+        fmu.step(0.1, 0.1),
+        fmi2OK,
+        "still stepComplete after a warning"
+    );
 }
 
 #[test]

@@ -7,8 +7,8 @@
 //! checks they agree bit for bit.
 
 use fmi2::decl::{DefaultExperiment, ModelDecl};
-use fmi2::snapshot::{Reader, Writer};
 use fmi2::model::{StepOutcome, StepResult};
+use fmi2::snapshot::{Reader, Writer};
 use fmi2::{Model, Variables};
 use sma_physics::{Mode, N_FIELDS, Params, Plant, StepError};
 
@@ -302,13 +302,27 @@ mod tests {
     #[test]
     fn declared_ranges_lie_within_what_validation_accepts() {
         let table = <FingerVars as Variables>::TABLE;
-        let positive = ["E_A", "E_M", "H_max", "finish_fraction", "d_wire", "L_wire", "M", "l", "delta", "g"];
+        let positive = [
+            "E_A",
+            "E_M",
+            "H_max",
+            "finish_fraction",
+            "d_wire",
+            "L_wire",
+            "M",
+            "l",
+            "delta",
+            "g",
+        ];
         for name in positive {
             let var = table.iter().find(|v| v.name == name).expect(name);
             let VarType::Real { min, .. } = var.ty else {
                 panic!("{name} must be Real")
             };
-            assert!(min.is_some_and(|m| m > 0.0), "{name}: declared min {min:?} must be > 0");
+            assert!(
+                min.is_some_and(|m| m > 0.0),
+                "{name}: declared min {min:?} must be > 0"
+            );
         }
         // At each declared bound the field's own rule holds (only relational rules remain).
         let check = |name: &str, value: f64| {
@@ -318,7 +332,10 @@ mod tests {
             let field = sma_physics::FIELDS[(vr - PARAM_VR0) as usize].name;
             if let Err(e) = Params::from_array(&param_array(&v)).validate() {
                 // a relational rule (`other`) or a derived quantity may still refuse it
-                assert!(e.field != field || e.other.is_some(), "{name} = {value}: {e}");
+                assert!(
+                    e.field != field || e.other.is_some(),
+                    "{name} = {value}: {e}"
+                );
             }
         };
         for var in table {

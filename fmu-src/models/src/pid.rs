@@ -6,8 +6,8 @@
 //! open-loop map of the calibrated finger at the Table I heating points.
 
 use fmi2::decl::{DefaultExperiment, ModelDecl};
-use fmi2::snapshot::{Reader, Writer};
 use fmi2::model::{StepOutcome, StepResult};
+use fmi2::snapshot::{Reader, Writer};
 use fmi2::{Model, Variables};
 use sma_control::pid::{PidError, PidInputs, PidState};
 use sma_control::{FeedForward, Pid, PidParams, tuned_gains};

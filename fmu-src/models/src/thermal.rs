@@ -6,8 +6,8 @@
 //! to [0, i_max], so SmaPid's temperature command can drive the wire (PID → thermal → finger).
 
 use fmi2::decl::{DefaultExperiment, ModelDecl};
-use fmi2::snapshot::{Reader, Writer};
 use fmi2::model::{StepOutcome, StepResult};
+use fmi2::snapshot::{Reader, Writer};
 use fmi2::{Model, Variables};
 use sma_thermal::{Drive, ThermalError, ThermalParams, WireThermal};
 
@@ -222,15 +222,25 @@ mod tests {
         use fmi2::decl::{Causality, VarType};
         let table = <ThermalVars as Variables>::TABLE;
         let positive = [
-            "d_wire", "L_wire", "resistivity", "density", "heat_capacity", "h_conv", "i_max",
-            "tau_drive", "finish_fraction",
+            "d_wire",
+            "L_wire",
+            "resistivity",
+            "density",
+            "heat_capacity",
+            "h_conv",
+            "i_max",
+            "tau_drive",
+            "finish_fraction",
         ];
         for name in positive {
             let var = table.iter().find(|v| v.name == name).expect(name);
             let VarType::Real { min, .. } = var.ty else {
                 panic!("{name} must be Real")
             };
-            assert!(min.is_some_and(|m| m > 0.0), "{name}: declared min {min:?} must be > 0");
+            assert!(
+                min.is_some_and(|m| m > 0.0),
+                "{name}: declared min {min:?} must be > 0"
+            );
         }
         for var in table {
             if let VarType::Real { min, max, .. } = var.ty

@@ -24,7 +24,9 @@ const QUASI_STATIC: u32 = 200;
 
 fn finger(name: &str) -> Fmu {
     let guid = CString::new(fmi2::decl::guid_str(&sma_models::finger::GUID)).unwrap();
-    Fmu::try_new(name, &guid, None, true).0.expect("instantiate")
+    Fmu::try_new(name, &guid, None, true)
+        .0
+        .expect("instantiate")
 }
 
 #[test]
@@ -54,13 +56,20 @@ fn quasi_static_outputs_follow_a_new_load_torque_without_a_step() {
     let phi_unloaded = fmu.real(PHI);
     assert_eq!(fmu.set_real(LOAD, load), fmi2OK);
     let (phi, sigma, force) = (fmu.real(PHI), fmu.real(SIGMA), fmu.real(FORCE));
-    assert!(phi > phi_unloaded + 0.1, "the load pulls the link down: {phi_unloaded} -> {phi}");
+    assert!(
+        phi > phi_unloaded + 0.1,
+        "the load pulls the link down: {phi_unloaded} -> {phi}"
+    );
     // the same as an instance that started with this load
     let reference = finger("reference");
     assert_eq!(reference.set_boolean(QUASI_STATIC, true), fmi2OK);
     assert_eq!(reference.set_real(LOAD, load), fmi2OK);
     reference.init(0.0, None);
-    assert!((phi - reference.real(PHI)).abs() < 1e-9, "{phi} vs {}", reference.real(PHI));
+    assert!(
+        (phi - reference.real(PHI)).abs() < 1e-9,
+        "{phi} vs {}",
+        reference.real(PHI)
+    );
     assert!((sigma - reference.real(SIGMA)).abs() < 1e-3 * sigma.abs().max(1.0));
     assert!((force - reference.real(FORCE)).abs() < 1e-9 * force.abs().max(1.0));
 }

@@ -22,7 +22,9 @@ const SAMPLE_PERIOD: u32 = 106;
 
 fn pid(name: &str) -> Fmu {
     let guid = CString::new(fmi2::decl::guid_str(&sma_models::pid::GUID)).unwrap();
-    Fmu::try_new(name, &guid, None, true).0.expect("instantiate")
+    Fmu::try_new(name, &guid, None, true)
+        .0
+        .expect("instantiate")
 }
 
 #[test]
@@ -38,8 +40,9 @@ fn limits_set_one_at_a_time_leave_a_usable_instance() {
     assert_eq!(fmu.get_real(T_CMD).0, fmi2Error);
     let log = fmu.log.expect(fmi2Error, "fmi2GetReal");
     assert!(
-        log.iter()
-            .any(|e| e.message.contains("T_min (23 degC) must be below T_max (20 degC)")),
+        log.iter().any(|e| e
+            .message
+            .contains("T_min (23 degC) must be below T_max (20 degC)")),
         "{log:#?}"
     );
     // ... and the instance is still in initialization mode.
@@ -73,7 +76,8 @@ fn a_step_beyond_the_sample_cap_is_discarded_at_once() {
     let at_start = get_state(&fmu);
     // 10 s at 1 us would be 1e7 samples; the cap is 1e6.
     assert_eq!(fmu.step(0.0, 10.0), fmi2Discard);
-    fmu.log.expect(fmi2Discard, "spans more than 1e6 controller samples");
+    fmu.log
+        .expect(fmi2Discard, "spans more than 1e6 controller samples");
     assert_eq!(fmu.last_successful_time(), (fmi2OK, 0.0));
     assert_eq!(set_state(&fmu, at_start), fmi2OK);
     assert_eq!(fmu.step(0.0, 0.5), fmi2OK, "{:?}", fmu.log.take());

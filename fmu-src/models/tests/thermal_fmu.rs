@@ -21,7 +21,9 @@ const DRIVER: u32 = 200;
 
 fn thermal(name: &str) -> Fmu {
     let guid = CString::new(fmi2::decl::guid_str(&sma_models::thermal::GUID)).unwrap();
-    Fmu::try_new(name, &guid, None, true).0.expect("instantiate")
+    Fmu::try_new(name, &guid, None, true)
+        .0
+        .expect("instantiate")
 }
 
 #[test]
@@ -32,16 +34,28 @@ fn a_tiny_tau_drive_set_mid_run_is_refused_or_discarded_never_a_hang() {
     assert_eq!(fmu.set_real(T_CMD, 80.0), fmi2OK);
     assert_eq!(fmu.step(0.0, 0.01), fmi2OK);
     // The smallest declared value: substeps of 5 us, so 10 s would be 2e6 substeps.
-    assert_eq!(fmu.set_real(TAU_DRIVE, 1e-3), fmi2OK, "{:?}", fmu.log.take());
+    assert_eq!(
+        fmu.set_real(TAU_DRIVE, 1e-3),
+        fmi2OK,
+        "{:?}",
+        fmu.log.take()
+    );
     let before = get_state(&fmu);
     let t_wire = fmu.real(T_WIRE);
     assert_eq!(fmu.step(0.01, 10.0), fmi2Discard);
-    fmu.log.expect(fmi2Discard, "longer than the largest step the wire takes in one call");
+    fmu.log.expect(
+        fmi2Discard,
+        "longer than the largest step the wire takes in one call",
+    );
     assert_eq!(fmu.last_successful_time(), (fmi2OK, 0.01));
     assert_eq!(fmu.real(T_WIRE), t_wire, "nothing was computed");
     assert_eq!(set_state(&fmu, before), fmi2OK);
     assert_eq!(fmu.step(0.01, 1.0), fmi2OK, "{:?}", fmu.log.take());
     // Below the declared minimum (the 1e-300) the value itself is refused.
     assert_eq!(fmu.set_real(TAU_DRIVE, 1e-300), fmi2Error);
-    fmu.log.expect(fmi2Error, "value for `tau_drive` (vr 114) rejected: 1e-300 is below min = 0.001");
+    let log = fmu.log.expect(fmi2Error, "is below min = 0.001");
+    assert!(log.iter().any(|e| {
+        e.message
+            .contains("value for `tau_drive` (vr 114) rejected")
+    }));
 }

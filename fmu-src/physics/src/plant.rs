@@ -58,7 +58,12 @@ pub enum StepError {
     /// step size not finite or not positive, s
     InvalidStep(f64),
     /// a step longer than [`Plant::max_step`] (`max`), s: a smaller one would be taken
-    TooLong { h: f64, max: f64 },
+    TooLong {
+        /// the requested step, s
+        h: f64,
+        /// the longest step, s
+        max: f64,
+    },
     /// temperature NaN, infinite or outside [`T_MIN`, `T_MAX`], °C
     InvalidTemperature(f64),
     /// the state became non-finite (not reachable with validated parameters; sticky)

@@ -141,13 +141,7 @@ fn bad_steps_are_refused_and_leave_the_plant_unchanged() {
     plant.advance(80.0, 0.3).unwrap();
     let mut before = Vec::new();
     plant.save(&mut before);
-    for h in [
-        0.0,
-        -1e-3,
-        f64::NAN,
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-    ] {
+    for h in [0.0, -1e-3, f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
         assert_eq!(
             plant
                 .advance(50.0, h)
@@ -223,7 +217,11 @@ fn set_params_accepts_tunables_and_refuses_fixed_fields() {
 fn the_step_cap_leaves_room_for_every_normal_step() {
     // At the defaults the cap is 1e6 substeps of 0.25 ms: 250 s, far above a 10 s step.
     let mut plant = Plant::new(Params::calibrated(), Mode::Dynamic, 33.0).unwrap();
-    assert!((plant.max_step() - 250.0).abs() < 1e-9, "{}", plant.max_step());
+    assert!(
+        (plant.max_step() - 250.0).abs() < 1e-9,
+        "{}",
+        plant.max_step()
+    );
     plant.advance(80.0, 10.0).unwrap();
     let quasi = Plant::new(Params::calibrated(), Mode::QuasiStatic, 33.0).unwrap();
     assert_eq!(quasi.max_step(), sma_physics::H_MAX);

@@ -15,8 +15,8 @@ use std::sync::Mutex;
 
 use fmi2::Variables;
 use fmi2::abi::*;
-use fmi2::model::{StepOutcome, StepResult};
 use fmi2::decl::{DefaultExperiment, ModelDecl, Unit};
+use fmi2::model::{StepOutcome, StepResult};
 use fmi2::snapshot::{Reader, Writer};
 
 pub const VR_U: u32 = 1;
