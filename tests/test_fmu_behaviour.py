@@ -96,25 +96,28 @@ def test_fixed_parameter_cannot_change_after_initialization(path, profile):
 
 def test_tunable_parameter_changes_mid_run(path, profile):
     """A tunable set mid-run is read back AND changes the response: two instances driven
-    alike part once one of them gets the new value, and not before."""
+    alike give identical outputs until one of them gets the new value, and part after."""
     changed = fresh(path, profile, "tunable")
     reference = fresh(path, profile, "tunable_ref")
-    h, n, switch = 0.01, 150, 50  # the finger's delay is 0.4 s: let it move first
+    # The finger's delay is 0.4 s and it settles within ~0.3 s after: change zeta as it
+    # starts to move, and compare the whole response after the change.
+    h, n, switch = 0.01, 100, 40
+    first = profile.outputs[0]
     try:
         for s in (changed, reference):
             s.set_real(**{profile.input: profile.drive})
-        first = profile.outputs[0]
+        gaps = []
         for k in range(n):
             if k == switch:
-                a, b = changed.get_real(first)[0], reference.get_real(first)[0]
-                assert a == b, "identical until the change"
                 changed.set_real(**{profile.tunable: profile.tunable_value})
             for s in (changed, reference):
                 s.fmu.doStep(k * h, h)
+            a, b = changed.get_real(first)[0], reference.get_real(first)[0]
+            gaps.append(abs(a - b) / max(1.0, abs(b)))
         assert changed.get_real(profile.tunable)[0] == profile.tunable_value
         assert reference.get_real(profile.tunable)[0] != profile.tunable_value
-        a, b = changed.get_real(first)[0], reference.get_real(first)[0]
-        assert abs(a - b) > 1e-6 * max(1.0, abs(b)), f"{first}: {a} vs {b}: the new value had no effect"
+        assert max(gaps[:switch]) == 0.0, "identical until the change"
+        assert max(gaps[switch:]) > 1e-6, f"{first}: the new {profile.tunable} had no effect"
     finally:
         changed.close()
         reference.close()
