@@ -20,7 +20,7 @@ pub const H_MAX: f64 = 1.0e4;
 /// 0.25 ms (4000 per simulated second at the default parameters) and at least 25 µs (the
 /// [`crate::params::RATE_MAX`] floor), so this allows steps of 250 s at the defaults and
 /// 25 s for the stiffest accepted set: far beyond any communication step a master uses
-/// (1 ms..10 s), while one call stays below ~0.1 s of work (docs/model.md, "Work per step").
+/// (1 ms..10 s), while one call stays around 0.1 s of work (measured 128 ms) (docs/model.md, "Work per step").
 pub const MAX_SUBSTEPS: f64 = 1.0e6;
 
 /// How the link responds to the tendon force.

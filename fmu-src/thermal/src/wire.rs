@@ -43,7 +43,7 @@ const SUBSTEPS_PER_TAU: f64 = 200.0;
 /// Most RK4 substeps one [`WireThermal::advance`] may take. At the default wire the substep
 /// is 2 ms in driver mode (τ_d = 0.4 s) and 4.9 ms with latent heat, so this allows single
 /// steps of 2000 s and more, far beyond a master's 1 ms..10 s, while bounding one call to
-/// ~0.1 s of work even when τ_d is made tiny mid-run (docs/model.md, "Work per step").
+/// ~0.15 s of work (measured 155 ms) even when τ_d is made tiny mid-run (docs/model.md, "Work per step").
 pub const MAX_SUBSTEPS: f64 = 1.0e6;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
