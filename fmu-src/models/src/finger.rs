@@ -18,7 +18,7 @@ fmi2::variables! {
     /// Every variable of SmaFinger.fmu, in modelDescription.xml order.
     pub struct FingerVars {
         /// wire temperature commanded by the heat source, before the transport delay, degC
-        T_wire: Real { vr: 0, causality: Input, variability: Continuous, start: 23.0, unit: "degC" },
+        T_wire: Real { vr: 0, causality: Input, variability: Continuous, start: 23.0, unit: "degC", min: -273.15, max: 1e4 },
         /// link angle below the horizontal (positive down), deg
         phi: Real { vr: 10, causality: Output, variability: Continuous, initial: Calculated, unit: "deg", deps: None },
         /// martensite volume fraction of the wire (1 = fully martensite)
@@ -74,11 +74,11 @@ fmi2::variables! {
         /// transport delay between T_wire and the wire (stands in for heat transfer), s
         delay: Real { vr: 121, causality: Parameter, variability: Fixed, initial: Exact, start: 0.4, unit: "s", min: 0.0 },
         /// initial angle with the wire cold and fully martensite, deg below the horizontal; sets the wire pre-strain
-        phi0: Real { vr: 122, causality: Parameter, variability: Fixed, initial: Exact, start: 20.0, unit: "deg" },
+        phi0: Real { vr: 122, causality: Parameter, variability: Fixed, initial: Exact, start: 20.0, unit: "deg", min: -89.0, max: 89.0 },
         /// wire temperature at which the cold angle is exactly phi0, degC
         T_phi0: Real { vr: 123, causality: Parameter, variability: Fixed, initial: Exact, start: 33.0, unit: "degC" },
         /// wire temperature before the start time, degC: it fills the delay line and sets the initial state
-        T_wire0: Real { vr: 124, causality: Parameter, variability: Fixed, initial: Exact, start: 23.0, unit: "degC" },
+        T_wire0: Real { vr: 124, causality: Parameter, variability: Fixed, initial: Exact, start: 23.0, unit: "degC", min: -273.15, max: 1e4 },
         /// drop the link inertia (the paper's quasi-static open loop) instead of integrating eq. 7
         quasi_static: Boolean { vr: 200, causality: Parameter, variability: Fixed, initial: Exact, start: false },
     }
@@ -302,6 +302,18 @@ mod tests {
     #[test]
     fn declared_ranges_lie_within_what_validation_accepts() {
         let table = <FingerVars as Variables>::TABLE;
+        // the range the plant accepts for a wire temperature (`sma_physics::T_MIN..=T_MAX`)
+        for name in ["T_wire", "T_wire0"] {
+            let var = table.iter().find(|v| v.name == name).expect(name);
+            let VarType::Real { min, max, .. } = var.ty else {
+                panic!("{name} must be Real")
+            };
+            assert_eq!(
+                (min, max),
+                (Some(sma_physics::T_MIN), Some(sma_physics::T_MAX)),
+                "{name}"
+            );
+        }
         let positive = [
             "E_A",
             "E_M",
