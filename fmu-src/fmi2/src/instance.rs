@@ -301,7 +301,12 @@ impl<M: Model> Instance<M> {
             debug_assert!(stored, "TABLE lists vr {vr} but Vars does not store it");
         }
         match self.state {
-            State::Instantiated | State::InitializationMode => self.dirty = true,
+            // A model built early for a read is stale now: dropped, so an FMU state taken
+            // before the next read holds only the variables, never a model contradicting them.
+            State::Instantiated | State::InitializationMode => {
+                self.dirty = true;
+                self.model = None;
+            }
             _ => {}
         }
         if let Some(backup) = backup {

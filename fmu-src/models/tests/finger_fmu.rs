@@ -108,3 +108,23 @@ fn a_saved_plant_that_contradicts_its_variables_is_refused() {
     assert_eq!(set_state(&other, handle), fmi2OK);
     assert_eq!(other.real(ZETA), 1.5);
 }
+
+#[test]
+fn a_state_taken_in_initialization_mode_after_a_change_restores() {
+    // A read builds the model early; a later set makes it stale. The snapshot must not
+    // carry the stale model, or it would contradict its own variables.
+    let fmu = finger("init");
+    assert_eq!(fmu.setup(0.0, None), fmi2OK);
+    assert_eq!(fmu.enter_init(), fmi2OK);
+    let _ = fmu.real(PHI);
+    assert_eq!(fmu.set_real(ZETA, 1.2), fmi2OK);
+    let s = get_state(&fmu);
+    assert_eq!(set_state(&fmu, s), fmi2OK, "{:?}", fmu.log.take());
+    let bytes = serialize(&fmu, s);
+    let other = finger("init_other");
+    let (status, handle) = deserialize(&other, &bytes);
+    assert_eq!(status, fmi2OK, "{:?}", other.log.take());
+    assert_eq!(set_state(&other, handle), fmi2OK);
+    assert_eq!(other.exit_init(), fmi2OK, "{:?}", other.log.take());
+    assert_eq!(other.real(ZETA), 1.2);
+}
