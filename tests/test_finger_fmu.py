@@ -6,7 +6,10 @@ import subprocess
 
 import numpy as np
 import pytest
-from fmpy import simulate_fmu
+from fmpy import read_model_description, simulate_fmu
+from fmpy.fmi1 import FMICallException
+
+from slave_util import Slave
 
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -50,3 +53,29 @@ def test_open_loop_ramp_matches_the_physics_core(finger, step):
         scale = np.max(np.abs(core[:, column]))
         err = np.max(np.abs(fmu_values - core[:, column]) / np.maximum(np.abs(core[:, column]), 1e-6 * scale))
         assert err <= 1e-9, f"{name}: relative difference {err:.2e}"
+
+
+def test_n_wires_is_a_whole_number_parameter(finger):
+    n_wires = {v.name: v for v in read_model_description(finger).modelVariables}["n_wires"]
+    assert n_wires.type == "Integer", "a tendon count is declared as a whole number"
+    assert (n_wires.min, n_wires.max, n_wires.start) == ("1", "1000", "2")
+
+    def sigma(wires):
+        s = Slave(finger, f"n_wires_{wires}")
+        try:
+            s.fmu.setupExperiment(startTime=0.0)
+            s.fmu.setInteger([n_wires.valueReference], [wires])
+            s.fmu.enterInitializationMode()
+            s.fmu.exitInitializationMode()
+            return s.get_real("sigma")[0]
+        finally:
+            s.close()
+
+    # the same load shared by one wire instead of two: about twice the stress
+    assert 1.8 < sigma(1) / sigma(2) < 2.2
+    s = Slave(finger, "n_wires_real")
+    try:
+        with pytest.raises(FMICallException):
+            s.fmu.setReal([n_wires.valueReference], [2.5])
+    finally:
+        s.close()

@@ -4,13 +4,16 @@ and instances are independent of each other and of threads."""
 
 import math
 import os
+import shutil
 import threading
 from dataclasses import dataclass
 
 import pytest
+from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import FMU2Slave, fmi2FMUstate, fmi2String, fmi2True, fmi2False
 
-from slave_util import Slave, run_steps
+from slave_util import CALLBACKS, Slave, messages_of, run_steps
 
 
 @dataclass(frozen=True)
@@ -214,6 +217,97 @@ def test_damaged_serialized_state_is_rejected(path, profile, damage):
     finally:
         a.close()
         b.close()
+
+
+def test_a_freed_fmu_state_is_refused_even_when_its_value_comes_back(path, profile):
+    s = fresh(path, profile, "freed_state")
+    try:
+        run_steps(s, drive(profile, 50), 1e-3, profile.outputs)
+        state = s.fmu.getFMUState()
+        stale = fmi2FMUstate(state.value)
+        s.fmu.freeFMUState(state)
+        # A heap allocator hands a freed block out again at once; a handle must never be.
+        newer = []
+        for _ in range(100):
+            newer.append(s.fmu.getFMUState())
+            assert newer[-1].value != stale.value, "a freed handle's value was handed out again"
+            s.fmu.freeFMUState(newer[-1])
+        assert_error_logged(s, lambda: s.fmu.setFMUState(stale), "was freed")
+    finally:
+        s.close()
+
+
+def test_a_state_of_another_instance_is_refused(path, profile):
+    a = fresh(path, profile, "own_a")
+    b = fresh(path, profile, "own_b")
+    try:
+        state = a.fmu.getFMUState()
+        assert_error_logged(b, lambda: b.fmu.setFMUState(state), "belongs to another instance")
+        a.fmu.setFMUState(state)
+        a.fmu.freeFMUState(state)
+    finally:
+        a.close()
+        b.close()
+
+
+def set_debug_logging(slave, on, categories):
+    """fmi2SetDebugLogging's status (fmpy's wrapper drops it and raises above Warning)."""
+    names = (fmi2String * len(categories))(*[c.encode() for c in categories])
+    return slave.fmu.fmi2SetDebugLogging(slave.fmu.component, fmi2True if on else fmi2False,
+                                         len(categories), names)
+
+
+def test_set_debug_logging_switches_only_the_listed_categories(path, profile):
+    s = Slave(path, f"{profile.fmu}_categories_{next(_names)}", logging_on=False)
+    try:
+        assert set_debug_logging(s, True, ["logEvents"]) == 0
+        assert set_debug_logging(s, True, ["logStatusWarning"]) == 0
+        s.initialize(**dict(profile.start))
+        assert any("initialized" in m for _, c, m in s.messages() if c == "logEvents"), \
+            f"logEvents was switched off by enabling another category: {s.messages()}"
+    finally:
+        s.close()
+
+
+def test_an_unknown_log_category_is_a_warning_not_an_error(path, profile):
+    s = Slave(path, f"{profile.fmu}_unknown_cat_{next(_names)}", logging_on=False)
+    try:
+        assert set_debug_logging(s, True, ["logNope", "logEvents"]) == 1
+        assert any(st == 1 and "logNope" in m for st, _, m in s.messages()), s.messages()
+        s.initialize(**dict(profile.start))  # still usable
+        assert any("initialized" in m for _, c, m in s.messages() if c == "logEvents")
+    finally:
+        s.close()
+
+
+def test_log_status_error_can_be_switched_off(path, profile):
+    s = fresh(path, profile, "errors_off", initialize=False)
+    try:
+        assert set_debug_logging(s, False, ["logStatusError"]) == 0
+        before = len(s.messages())
+        with pytest.raises(FMICallException):
+            s.fmu.doStep(0.0, 1e-3)
+        assert s.messages()[before:] == []
+        assert set_debug_logging(s, True, ["logStatusError"]) == 0
+        assert_error_logged(s, lambda: s.fmu.doStep(0.0, 1e-3), "fmi2DoStep")
+    finally:
+        s.close()
+
+
+@pytest.mark.parametrize("name", ["", "   ", "\t"])
+def test_an_empty_or_blank_instance_name_is_refused(path, profile, name):
+    md = read_model_description(path)
+    unzip_dir = extract(path)
+    fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzip_dir,
+                    modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
+    try:
+        before = len(messages_of(name))
+        with pytest.raises(Exception, match="Failed to instantiate"):
+            fmu.instantiate(callbacks=CALLBACKS)
+        assert any("instanceName is empty or only whitespace" in m for _, _, m in messages_of(name)[before:])
+    finally:
+        fmu.freeLibrary()
+        shutil.rmtree(unzip_dir, ignore_errors=True)
 
 
 def reference_run(path, profile, tag, n=3000):

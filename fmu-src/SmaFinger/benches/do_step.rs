@@ -5,6 +5,10 @@
 //! wire temperature that sweeps through both transformations, so the hysteresis and the delay
 //! line are exercised; the figure is the median pass of 15, the two paths alternating.
 
+// The bench calls the FMU's C functions through libloading, which is `unsafe` by nature: it
+// opts out of the workspace's `unsafe_code = "deny"`, and every block says why it is sound.
+#![allow(unsafe_code)]
+
 use std::ffi::{CString, c_char, c_int, c_uint, c_void};
 use std::hint::black_box;
 use std::time::Instant;

@@ -1,6 +1,8 @@
 //! A counting global allocator for tests that prove a path never touches the heap (an FMU's
 //! DoStep must not allocate when the master forbids memory management). It lives here, in
-//! the crate that holds the project's `unsafe`, so that no other crate needs any:
+//! the crate that holds the project's `unsafe`, so that no other crate needs any, behind the
+//! `test-support` feature, so that no FMU contains it (tests/test_build_rules.py checks the
+//! release build):
 //!
 //! ```ignore
 //! #[global_allocator]

@@ -15,7 +15,10 @@
 /// `guid(&DECL)`), so an inconsistent FMU does not build.
 ///
 /// Every function forwards to a generic function of `fmi2::ffi`, which does the pointer
-/// checks, the state machine and the panic catching.
+/// checks, the state machine and the panic catching. Each exported function carries its own
+/// `#[allow(unsafe_code)]` (`#[unsafe(no_mangle)]`, `unsafe extern "C"` and the forwarding
+/// block are all `unsafe_code`), so the workspace's `unsafe_code = "deny"` still holds for
+/// everything else in the FMU crate.
 #[macro_export]
 macro_rules! export_fmu {
     ($model:ty) => {
@@ -23,14 +26,14 @@ macro_rules! export_fmu {
 
         /// FMI 2.0 §2.1.4.
         #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
+        #[allow(non_snake_case, unsafe_code)]
         pub extern "C" fn fmi2GetTypesPlatform() -> *const ::core::ffi::c_char {
             $crate::ffi::get_types_platform()
         }
 
         /// FMI 2.0 §2.1.4.
         #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
+        #[allow(non_snake_case, unsafe_code)]
         pub extern "C" fn fmi2GetVersion() -> *const ::core::ffi::c_char {
             $crate::ffi::get_version()
         }
@@ -40,7 +43,7 @@ macro_rules! export_fmu {
         /// # Safety
         /// Arguments as the FMI 2.0 standard defines them.
         #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
+        #[allow(non_snake_case, unsafe_code)]
         pub unsafe extern "C" fn fmi2SetDebugLogging(
             c: $crate::abi::fmi2Component,
             logging_on: $crate::abi::fmi2Boolean,
@@ -56,7 +59,7 @@ macro_rules! export_fmu {
         /// # Safety
         /// Arguments as the FMI 2.0 standard defines them.
         #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
+        #[allow(non_snake_case, unsafe_code)]
         pub unsafe extern "C" fn fmi2Instantiate(
             instance_name: $crate::abi::fmi2String,
             fmu_type: $crate::abi::fmi2Type,
@@ -85,7 +88,7 @@ macro_rules! export_fmu {
         /// # Safety
         /// Arguments as the FMI 2.0 standard defines them.
         #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
+        #[allow(non_snake_case, unsafe_code)]
         pub unsafe extern "C" fn fmi2FreeInstance(c: $crate::abi::fmi2Component) {
             // SAFETY: the master upholds the FMI 2.0 contract this function forwards.
             unsafe { $crate::ffi::free_instance::<$model>(c) }
@@ -96,7 +99,7 @@ macro_rules! export_fmu {
         /// # Safety
         /// Arguments as the FMI 2.0 standard defines them.
         #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
+        #[allow(non_snake_case, unsafe_code)]
         pub unsafe extern "C" fn fmi2SetupExperiment(
             c: $crate::abi::fmi2Component,
             tolerance_defined: $crate::abi::fmi2Boolean,
@@ -123,7 +126,7 @@ macro_rules! export_fmu {
         /// # Safety
         /// Arguments as the FMI 2.0 standard defines them.
         #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
+        #[allow(non_snake_case, unsafe_code)]
         pub unsafe extern "C" fn fmi2EnterInitializationMode(
             c: $crate::abi::fmi2Component,
         ) -> $crate::abi::fmi2Status {
@@ -136,7 +139,7 @@ macro_rules! export_fmu {
         /// # Safety
         /// Arguments as the FMI 2.0 standard defines them.
         #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
+        #[allow(non_snake_case, unsafe_code)]
         pub unsafe extern "C" fn fmi2ExitInitializationMode(
             c: $crate::abi::fmi2Component,
         ) -> $crate::abi::fmi2Status {
@@ -149,7 +152,7 @@ macro_rules! export_fmu {
         /// # Safety
         /// Arguments as the FMI 2.0 standard defines them.
         #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
+        #[allow(non_snake_case, unsafe_code)]
         pub unsafe extern "C" fn fmi2Terminate(c: $crate::abi::fmi2Component) -> $crate::abi::fmi2Status {
             // SAFETY: the master upholds the FMI 2.0 contract this function forwards.
             unsafe { $crate::ffi::terminate::<$model>(c) }
@@ -160,7 +163,7 @@ macro_rules! export_fmu {
         /// # Safety
         /// Arguments as the FMI 2.0 standard defines them.
         #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
+        #[allow(non_snake_case, unsafe_code)]
         pub unsafe extern "C" fn fmi2Reset(c: $crate::abi::fmi2Component) -> $crate::abi::fmi2Status {
             // SAFETY: the master upholds the FMI 2.0 contract this function forwards.
             unsafe { $crate::ffi::reset::<$model>(c) }
@@ -182,7 +185,7 @@ macro_rules! export_fmu {
         /// # Safety
         /// Arguments as the FMI 2.0 standard defines them.
         #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
+        #[allow(non_snake_case, unsafe_code)]
         pub unsafe extern "C" fn fmi2GetFMUstate(
             c: $crate::abi::fmi2Component,
             state: *mut $crate::abi::fmi2FMUstate,
@@ -196,7 +199,7 @@ macro_rules! export_fmu {
         /// # Safety
         /// Arguments as the FMI 2.0 standard defines them.
         #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
+        #[allow(non_snake_case, unsafe_code)]
         pub unsafe extern "C" fn fmi2SetFMUstate(
             c: $crate::abi::fmi2Component,
             state: $crate::abi::fmi2FMUstate,
@@ -210,7 +213,7 @@ macro_rules! export_fmu {
         /// # Safety
         /// Arguments as the FMI 2.0 standard defines them.
         #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
+        #[allow(non_snake_case, unsafe_code)]
         pub unsafe extern "C" fn fmi2FreeFMUstate(
             c: $crate::abi::fmi2Component,
             state: *mut $crate::abi::fmi2FMUstate,
@@ -224,7 +227,7 @@ macro_rules! export_fmu {
         /// # Safety
         /// Arguments as the FMI 2.0 standard defines them.
         #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
+        #[allow(non_snake_case, unsafe_code)]
         pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
             c: $crate::abi::fmi2Component,
             state: $crate::abi::fmi2FMUstate,
@@ -239,7 +242,7 @@ macro_rules! export_fmu {
         /// # Safety
         /// Arguments as the FMI 2.0 standard defines them.
         #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
+        #[allow(non_snake_case, unsafe_code)]
         pub unsafe extern "C" fn fmi2SerializeFMUstate(
             c: $crate::abi::fmi2Component,
             state: $crate::abi::fmi2FMUstate,
@@ -255,7 +258,7 @@ macro_rules! export_fmu {
         /// # Safety
         /// Arguments as the FMI 2.0 standard defines them.
         #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
+        #[allow(non_snake_case, unsafe_code)]
         pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
             c: $crate::abi::fmi2Component,
             bytes: *const $crate::abi::fmi2Byte,
@@ -271,7 +274,7 @@ macro_rules! export_fmu {
         /// # Safety
         /// Arguments as the FMI 2.0 standard defines them.
         #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
+        #[allow(non_snake_case, unsafe_code)]
         pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
             c: $crate::abi::fmi2Component,
             _unknown_refs: *const $crate::abi::fmi2ValueReference,
@@ -290,7 +293,7 @@ macro_rules! export_fmu {
         /// # Safety
         /// Arguments as the FMI 2.0 standard defines them.
         #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
+        #[allow(non_snake_case, unsafe_code)]
         pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
             c: $crate::abi::fmi2Component,
             _vr: *const $crate::abi::fmi2ValueReference,
@@ -307,7 +310,7 @@ macro_rules! export_fmu {
         /// # Safety
         /// Arguments as the FMI 2.0 standard defines them.
         #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
+        #[allow(non_snake_case, unsafe_code)]
         pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
             c: $crate::abi::fmi2Component,
             _vr: *const $crate::abi::fmi2ValueReference,
@@ -324,7 +327,7 @@ macro_rules! export_fmu {
         /// # Safety
         /// Arguments as the FMI 2.0 standard defines them.
         #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
+        #[allow(non_snake_case, unsafe_code)]
         pub unsafe extern "C" fn fmi2DoStep(
             c: $crate::abi::fmi2Component,
             current_communication_point: $crate::abi::fmi2Real,
@@ -347,7 +350,7 @@ macro_rules! export_fmu {
         /// # Safety
         /// Arguments as the FMI 2.0 standard defines them.
         #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
+        #[allow(non_snake_case, unsafe_code)]
         pub unsafe extern "C" fn fmi2CancelStep(c: $crate::abi::fmi2Component) -> $crate::abi::fmi2Status {
             // SAFETY: the master upholds the FMI 2.0 contract this function forwards.
             unsafe { $crate::ffi::cancel_step::<$model>(c) }
@@ -369,7 +372,7 @@ macro_rules! export_fmu {
             /// # Safety
             /// Arguments as the FMI 2.0 standard defines them.
             #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
+        #[allow(non_snake_case, unsafe_code)]
             pub unsafe extern "C" fn $get(
                 c: $crate::abi::fmi2Component,
                 vr: *const $crate::abi::fmi2ValueReference,
@@ -386,7 +389,7 @@ macro_rules! export_fmu {
             /// # Safety
             /// Arguments as the FMI 2.0 standard defines them.
             #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
+        #[allow(non_snake_case, unsafe_code)]
             pub unsafe extern "C" fn $set(
                 c: $crate::abi::fmi2Component,
                 vr: *const $crate::abi::fmi2ValueReference,
@@ -406,7 +409,7 @@ macro_rules! export_fmu {
             /// # Safety
             /// Arguments as the FMI 2.0 standard defines them.
             #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
+        #[allow(non_snake_case, unsafe_code)]
             pub unsafe extern "C" fn $name(
                 c: $crate::abi::fmi2Component,
                 kind: $crate::abi::fmi2StatusKind,

@@ -268,8 +268,15 @@ pub unsafe fn instantiate<M: Model>(
         logging_on != fmi2False,
     );
     let outcome = catch_unwind(AssertUnwindSafe(|| -> Result<Instance<M>, String> {
-        if name.is_none_or(|n| n.is_empty()) {
-            return Err("Missing instance name.".into());
+        match name {
+            None => return Err("Missing instance name: instanceName is NULL".into()),
+            Some(n) if n.to_string_lossy().trim().is_empty() => {
+                return Err(format!(
+                    "Missing instance name: instanceName is empty or only whitespace ({:?}); the standard requires a non-empty name",
+                    n.to_string_lossy()
+                ));
+            }
+            Some(_) => {}
         }
         if fmu_type != fmi2CoSimulation {
             return Err(format!(
@@ -343,6 +350,10 @@ pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
 // ---------------------------------------------------------------------------------------
 // Life cycle
 
+/// `fmi2SetDebugLogging`: `n = 0` switches every category, `n > 0` exactly the listed ones
+/// (the others keep their setting). An unknown name is answered `fmi2Warning` with a message;
+/// the known names of the same call take effect.
+///
 /// # Safety
 /// `c` is NULL or a live component of this FMU (returned by Instantiate, not yet freed); `categories` is NULL or points to `n` C strings (FMI 2.0 §2.1.5).
 pub unsafe fn set_debug_logging<M: Model>(
@@ -353,7 +364,8 @@ pub unsafe fn set_debug_logging<M: Model>(
 ) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
     let shell = unsafe { shell::<M>(c) };
-    call(shell, Func::SetDebugLogging, |_, log| {
+    let mut warned = false;
+    let status = call(shell, Func::SetDebugLogging, |_, log| {
         let on = logging_on != fmi2False;
         if n == 0 {
             log.set_all(on);
@@ -361,15 +373,24 @@ pub unsafe fn set_debug_logging<M: Model>(
         }
         // SAFETY: `n` pointers at `categories` per the contract.
         let names = unsafe { slice_in(categories, n, "categories[]") }?;
-        if names.iter().any(|p| p.is_null()) {
-            return Err(Failure::error("categories[] contains NULL"));
+        if let Some(i) = names.iter().position(|p| p.is_null()) {
+            return Err(Failure::error(format!("categories[{i}] is NULL")));
         }
         // SAFETY: each entry is a non-NULL NUL-terminated string (checked/contract).
         let names = names
             .iter()
             .map(|p| unsafe { CStr::from_ptr(*p) }.to_bytes());
-        log.set_categories(on, names).map_err(Failure::error)
-    })
+        if let Some(warning) = log.set_categories(on, names) {
+            log.warning_unfiltered(&format!("{}: {warning}", Func::SetDebugLogging.name()));
+            warned = true;
+        }
+        Ok(())
+    });
+    if warned && status == fmi2OK {
+        fmi2Warning
+    } else {
+        status
+    }
 }
 
 /// # Safety
@@ -613,7 +634,7 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate
 }
 
 /// # Safety
-/// `c` is NULL or a live component of this FMU (returned by Instantiate, not yet freed); `state` is only compared with handles this instance gave out.
+/// `c` is NULL or a live component of this FMU (returned by Instantiate, not yet freed); `state` is only decoded as a number, never dereferenced.
 pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
     let shell = unsafe { shell::<M>(c) };
@@ -680,8 +701,8 @@ pub unsafe fn serialize_fmu_state<M: Model>(
 }
 
 /// # Safety
-/// `c` is NULL or a live component of this FMU (returned by Instantiate, not yet freed); `bytes` is NULL or points to `size` readable bytes; `state` as in
-/// [`get_fmu_state`].
+/// `c` is NULL or a live component of this FMU (returned by Instantiate, not yet freed); `bytes` is NULL or points to `size` readable bytes; `state` is NULL or
+/// points to a writable `fmi2FMUstate`.
 pub unsafe fn deserialize_fmu_state<M: Model>(
     c: fmi2Component,
     bytes: *const fmi2Byte,
@@ -696,9 +717,8 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
         }
         // SAFETY: `size` readable bytes per the contract.
         let data = unsafe { slice_in(bytes.cast::<u8>(), size, "serializedState[]") }?;
-        // SAFETY: non-NULL and readable per the contract.
-        let existing = unsafe { state.read() };
-        let handle = inst.deserialize_fmu_state(data, existing)?;
+        // Always a new state: what `*state` held on entry is not read.
+        let handle = inst.deserialize_fmu_state(data)?;
         // SAFETY: non-NULL and writable per the contract.
         unsafe { write_out(state, handle, "FMUstate") }
     })
@@ -860,10 +880,12 @@ pub unsafe fn cancel_step<M: Model>(c: fmi2Component) -> fmi2Status {
     })
 }
 
-/// Number of FMU states an instance holds (for tests of FreeInstance/FreeFMUstate).
+/// Number of FMU states an instance holds (for tests of FreeInstance/FreeFMUstate; feature
+/// `test-support` only).
 ///
 /// # Safety
 /// `c` is NULL or a live component of this FMU (returned by Instantiate, not yet freed).
+#[cfg(feature = "test-support")]
 pub unsafe fn outstanding_fmu_states<M: Model>(c: fmi2Component) -> Option<usize> {
     // SAFETY: this function has the same contract as the callee.
     let shell = unsafe { shell::<M>(c) }?;

@@ -16,9 +16,26 @@
 //! No global mutable state: an instance is a heap object reached only through its
 //! `fmi2Component`, so any number of instances can live in one process, each usable from any
 //! thread (one call at a time per instance, as FMI requires; a concurrent second call is
-//! refused with `fmi2Error`).
+//! refused with `fmi2Error`). The one process-wide value is an atomic counter that numbers
+//! instances, so that an FMU-state handle of one instance is refused by another.
+//!
+//! Feature `test-support` (tests only, never in an FMU): the counting allocator
+//! [`alloc_count`] and the hook `ffi::outstanding_fmu_states`.
+
+// Every `unsafe` block of the project is here; each says why it is sound.
+#![deny(clippy::undocumented_unsafe_blocks)]
+
+// The layer promises that a panicking model answers fmi2Fatal instead of taking the master
+// down; `catch_unwind` can only keep that promise when panics unwind.
+#[cfg(panic = "abort")]
+compile_error!(
+    "fmi2 needs panic = \"unwind\": with panic = \"abort\" a panicking model would abort the master instead of answering fmi2Fatal (see [profile.release] in the workspace Cargo.toml)"
+);
 
 pub mod abi;
+/// The counting allocator of the no-allocation tests: only with the `test-support`
+/// feature, so it is never part of an FMU.
+#[cfg(feature = "test-support")]
 pub mod alloc_count;
 pub mod check;
 pub mod decl;
@@ -36,5 +53,6 @@ pub mod uri;
 pub mod vars_macro;
 
 pub use check::{check_declaration, check_model};
+pub use fmu_state::MAX_FMU_STATES;
 pub use logging::STANDARD_LOG_CATEGORIES;
 pub use model::{Model, Variables};

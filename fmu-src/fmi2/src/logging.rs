@@ -3,9 +3,13 @@
 //!
 //! Rules kept here: the format is always `"%s"` with the text as its one argument (so a `%`
 //! in a message cannot be misread); the category is always one the declaration lists; the
-//! master's `componentEnvironment` is passed back unchanged; a NULL logger is never called;
-//! Error and Fatal messages are sent whatever the filter says. Nothing is formatted unless it
-//! will be sent, so logging costs nothing on the happy path.
+//! master's `componentEnvironment` is passed back unchanged; a NULL logger is never called.
+//! Each category is switched on its own: `loggingOn` of fmi2Instantiate switches all of them,
+//! except that `logStatusError` and `logStatusFatal` start on even with `loggingOn = false`
+//! (errors are not debug output); fmi2SetDebugLogging with categories switches exactly the
+//! listed ones and leaves the others as they were, and without categories switches all,
+//! the error categories too (as the Reference FMUs do). Nothing is formatted unless it will
+//! be sent, so logging costs nothing on the happy path.
 
 use std::ffi::{CStr, CString, c_void};
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -78,11 +82,11 @@ pub const STANDARD_LOG_CATEGORIES: &[(&str, &str)] = &[
     ),
     (
         "logStatusError",
-        "Messages of calls that return fmi2Error (always logged)",
+        "Messages of calls that return fmi2Error (on unless switched off)",
     ),
     (
         "logStatusFatal",
-        "Messages of calls that return fmi2Fatal (always logged)",
+        "Messages of calls that return fmi2Fatal (on unless switched off)",
     ),
     ("logAll", "All messages"),
 ];
@@ -150,7 +154,13 @@ impl Logger {
             enabled: AtomicU64::new(0),
             bits,
         };
-        logger.set_all(logging_on);
+        let on = if logging_on {
+            logger.all_bits()
+        } else {
+            logger.bits[LogCategory::StatusError as usize]
+                | logger.bits[LogCategory::StatusFatal as usize]
+        };
+        logger.enabled.store(on, Ordering::Relaxed);
         logger
     }
 
@@ -172,15 +182,17 @@ impl Logger {
         self.enabled.store(bits, Ordering::Relaxed);
     }
 
-    /// `fmi2SetDebugLogging(loggingOn, n > 0, names)`: with `on`, exactly the named categories
-    /// are enabled; with `!on` the named ones are disabled. Unknown names change nothing and
-    /// are reported.
+    /// `fmi2SetDebugLogging(loggingOn, n > 0, names)`: the named categories are switched on
+    /// (`on`) or off, the others keep their setting. An unknown name changes nothing; the
+    /// known names of the same call take effect all the same, and the answer is the warning
+    /// for the master naming the unknown ones.
     pub fn set_categories<'a>(
         &self,
         on: bool,
-        names: impl Iterator<Item = &'a [u8]> + Clone,
-    ) -> Result<(), String> {
+        names: impl Iterator<Item = &'a [u8]>,
+    ) -> Option<String> {
         let mut mask = 0u64;
+        let mut unknown = Vec::new();
         for name in names {
             let found = self
                 .categories
@@ -188,22 +200,23 @@ impl Logger {
                 .position(|(declared, _)| declared.as_bytes() == name);
             match found {
                 Some(i) if i < 64 => mask |= 1 << i,
-                _ => {
-                    let declared: Vec<&str> = self.categories.iter().map(|c| c.0).collect();
-                    return Err(format!(
-                        "unknown log category \"{}\"; the FMU declares {}",
-                        String::from_utf8_lossy(name),
-                        declared.join(", ")
-                    ));
-                }
+                _ => unknown.push(format!("\"{}\"", String::from_utf8_lossy(name))),
             }
         }
         if on {
-            self.enabled.store(mask, Ordering::Relaxed);
+            self.enabled.fetch_or(mask, Ordering::Relaxed);
         } else {
             self.enabled.fetch_and(!mask, Ordering::Relaxed);
         }
-        Ok(())
+        if unknown.is_empty() {
+            return None;
+        }
+        let declared: Vec<&str> = self.categories.iter().map(|c| c.0).collect();
+        Some(format!(
+            "unknown log category {} ignored; the FMU declares {}",
+            unknown.join(", "),
+            declared.join(", ")
+        ))
     }
 
     /// Whether a message of this category would be sent now.
@@ -215,20 +228,25 @@ impl Logger {
         enabled & (self.bits[category as usize] | self.bits[LogCategory::All as usize]) != 0
     }
 
-    /// Sends `text` if its status/category passes the filter.
+    /// Sends `text` if its category passes the filter.
     pub fn log(&self, status: Status, category: LogCategory, text: &str) {
-        let always = matches!(status, Status::Error | Status::Fatal);
-        if always || self.enabled(category) {
+        if self.enabled(category) {
             self.send(status, category, text);
         }
     }
 
     /// Like [`Logger::log`], but formats only if the message will be sent.
     pub fn log_with(&self, status: Status, category: LogCategory, text: impl FnOnce() -> String) {
-        let always = matches!(status, Status::Error | Status::Fatal);
-        if always || self.enabled(category) {
+        if self.enabled(category) {
             self.send(status, category, &text());
         }
+    }
+
+    /// Sends a warning whatever the filter says: for the one answer that concerns the filter
+    /// itself (fmi2SetDebugLogging naming an unknown category), which the filter being set
+    /// cannot be trusted to let through.
+    pub fn warning_unfiltered(&self, text: &str) {
+        self.send(Status::Warning, LogCategory::StatusWarning, text);
     }
 
     pub fn error(&self, text: &str) {
@@ -287,18 +305,32 @@ mod tests {
     }
 
     #[test]
-    fn unknown_category_is_reported() {
+    fn unknown_category_is_reported_and_known_ones_still_switch() {
         let l = Logger::new(None, c"x".into(), STANDARD_LOG_CATEGORIES, false);
-        let err = l
-            .set_categories(true, [b"logNope".as_slice()].into_iter())
-            .unwrap_err();
+        let warning = l
+            .set_categories(true, [b"logNope".as_slice(), b"logEvents"].into_iter())
+            .expect("a warning");
         assert!(
-            err.contains("logNope") && err.contains("logEvents"),
-            "{err}"
+            warning.contains("\"logNope\"") && warning.contains("logEvents"),
+            "{warning}"
         );
+        let events = l.bits[LogCategory::Events as usize];
+        assert_ne!(l.enabled.load(Ordering::Relaxed) & events, 0);
         assert!(
-            l.set_categories(true, [b"logEvents".as_slice()].into_iter())
-                .is_ok()
+            l.set_categories(false, [b"logEvents".as_slice()].into_iter())
+                .is_none()
         );
+        assert_eq!(l.enabled.load(Ordering::Relaxed) & events, 0);
+    }
+
+    #[test]
+    fn errors_start_on_without_logging_on_and_events_off() {
+        let l = Logger::new(None, c"x".into(), STANDARD_LOG_CATEGORIES, false);
+        let on = l.enabled.load(Ordering::Relaxed);
+        assert_ne!(on & l.bits[LogCategory::StatusError as usize], 0);
+        assert_ne!(on & l.bits[LogCategory::StatusFatal as usize], 0);
+        assert_eq!(on & l.bits[LogCategory::Events as usize], 0);
+        l.set_all(false);
+        assert_eq!(l.enabled.load(Ordering::Relaxed), 0);
     }
 }

@@ -279,3 +279,121 @@ fn serialize_checks_size_and_pointers() {
     assert_eq!(unsafe { fmi2GetFMUstate(fmu.c, null_mut()) }, fmi2Error);
     fmu.log.expect(fmi2Error, "FMUstate is NULL");
 }
+
+#[test]
+fn a_freed_handle_is_refused_even_when_its_value_comes_back() {
+    let fmu = Fmu::new("a");
+    fmu.init(0.0, None);
+    let mut s = get_state(&fmu);
+    let stale = s;
+    assert_eq!(free_state(&fmu, &mut s), fmi2OK);
+    // Get/free cycles: a Box address comes back at once; a handle must never.
+    let mut newest = get_state(&fmu);
+    for _ in 0..10_000 {
+        assert_ne!(newest, stale, "a freed handle's value was handed out again");
+        assert_eq!(free_state(&fmu, &mut newest), fmi2OK);
+        newest = get_state(&fmu);
+    }
+    run(&fmu, 0.0, H, 3, u);
+    assert_eq!(set_state(&fmu, stale), fmi2Error);
+    fmu.log.expect(fmi2Error, "fmi2SetFMUstate: FMU state");
+    // the same refusal from every function taking a handle (the instance is in the error
+    // state now, where all of them are allowed)
+    let mut n = 0usize;
+    // SAFETY: live component, valid out pointer; the handle is only compared.
+    assert_eq!(
+        unsafe { fmi2SerializedFMUstateSize(fmu.c, stale, &mut n) },
+        fmi2Error
+    );
+    let mut again = stale;
+    assert_eq!(free_state(&fmu, &mut again), fmi2Error);
+    // SAFETY: live component, pointer to a (stale) handle.
+    assert_eq!(unsafe { fmi2GetFMUstate(fmu.c, &mut again) }, fmi2Error);
+    let log = fmu.log.take();
+    assert_eq!(log.len(), 3, "{log:?}");
+    for e in &log {
+        assert!(
+            e.message.contains("was freed"),
+            "the message says what is wrong: {e:?}"
+        );
+    }
+    assert_eq!(
+        set_state(&fmu, newest),
+        fmi2OK,
+        "the live handle still works"
+    );
+}
+
+#[test]
+fn a_handle_of_another_instance_is_refused_even_with_the_same_slot() {
+    let a = Fmu::new("a");
+    let b = Fmu::new("b");
+    a.init(0.0, None);
+    b.init(0.0, None);
+    // both are the first state of their instance, so they sit in the same slot
+    let sa = get_state(&a);
+    let sb = get_state(&b);
+    assert_ne!(sa, sb, "handles of two instances differ");
+    assert_eq!(set_state(&b, sa), fmi2Error);
+    b.log.expect(fmi2Error, "belongs to another instance");
+    assert_eq!(set_state(&a, sa), fmi2OK);
+}
+
+#[test]
+fn forged_handles_are_refused_with_a_message() {
+    for forged in [1usize, 0x10, 0xdead_beef, usize::MAX, usize::MAX >> 1] {
+        let fmu = Fmu::new("a");
+        fmu.init(0.0, None);
+        let _live = get_state(&fmu);
+        assert_eq!(set_state(&fmu, forged as fmi2FMUstate), fmi2Error);
+        fmu.log
+            .expect(fmi2Error, "was not created by this instance");
+    }
+}
+
+#[test]
+fn the_number_of_live_states_is_capped_with_a_clear_error() {
+    let fmu = Fmu::new("a");
+    fmu.init(0.0, None);
+    let mut held: Vec<fmi2FMUstate> = (0..fmi2::MAX_FMU_STATES).map(|_| get_state(&fmu)).collect();
+    let mut one_more: fmi2FMUstate = null_mut();
+    // SAFETY: live component, valid out pointer.
+    assert_eq!(unsafe { fmi2GetFMUstate(fmu.c, &mut one_more) }, fmi2Error);
+    assert!(one_more.is_null(), "no handle beyond the cap");
+    fmu.log.expect(
+        fmi2Error,
+        &format!(
+            "holds {} FMU states, the most it keeps; free one with fmi2FreeFMUstate",
+            fmi2::MAX_FMU_STATES
+        ),
+    );
+    // overwriting a held state needs no new slot, and freeing one makes room
+    // SAFETY: live component, pointer to a live handle.
+    assert_eq!(unsafe { fmi2GetFMUstate(fmu.c, &mut held[0]) }, fmi2OK);
+    let mut last = held.pop().unwrap();
+    assert_eq!(free_state(&fmu, &mut last), fmi2OK);
+    let fresh = get_state(&fmu);
+    assert_eq!(set_state(&fmu, fresh), fmi2OK);
+}
+
+#[test]
+fn deserialize_makes_a_new_state_and_leaves_the_given_one_alone() {
+    let fmu = Fmu::new("a");
+    fmu.init(0.0, None);
+    run(&fmu, 0.0, H, 5, u);
+    let early = get_state(&fmu);
+    let bytes = serialize(&fmu, early);
+    run(&fmu, 5.0 * H, H, 5, u);
+    let late = get_state(&fmu);
+    let y_late = fmu.real(VR_Y);
+    let mut s = late;
+    // SAFETY: live component, valid buffer, pointer to a live handle.
+    let status =
+        unsafe { fmi2DeSerializeFMUstate(fmu.c, bytes.as_ptr().cast(), bytes.len(), &mut s) };
+    assert_eq!(status, fmi2OK);
+    assert_ne!(s, late, "a new handle");
+    assert_eq!(set_state(&fmu, late), fmi2OK);
+    assert_eq!(fmu.real(VR_Y), y_late, "the given state is unchanged");
+    assert_eq!(set_state(&fmu, s), fmi2OK);
+    assert_eq!(fmu.last_successful_time(), (fmi2OK, 5.0 * H));
+}

@@ -529,7 +529,7 @@ fn set_debug_logging(fmu: &Fmu, on: bool, categories: &[&CStr]) -> fmi2Status {
 }
 
 #[test]
-fn logging_follows_logging_on_and_categories_and_errors_always_pass() {
+fn logging_follows_logging_on_and_categories_and_errors_pass_by_default() {
     let fmu = Fmu::new("x"); // loggingOn = false
     fmu.init(0.0, None);
     assert!(fmu.log.take().is_empty(), "no events without loggingOn");
@@ -555,12 +555,12 @@ fn logging_follows_logging_on_and_categories_and_errors_always_pass() {
     let fmu = Fmu::new("x");
     assert_eq!(
         set_debug_logging(&fmu, true, &[c"logEvents", c"log%s%n"]),
-        fmi2Error
+        fmi2Warning
     );
     // a '%' in the text is data: the format is always "%s"
     fmu.log.expect(
-        fmi2Error,
-        "unknown log category \"log%s%n\"; the FMU declares logEvents",
+        fmi2Warning,
+        "unknown log category \"log%s%n\" ignored; the FMU declares logEvents",
     );
 
     let fmu = Fmu::new("x");
@@ -733,4 +733,81 @@ fn guid_string_is_in_the_binary_form_masters_compare() {
     let g = CString::new(fmi2::decl::guid_str(&GUID)).unwrap();
     assert_eq!(g.as_bytes().len(), 38);
     assert_eq!(g, guid());
+}
+
+#[test]
+fn an_empty_or_whitespace_instance_name_is_refused() {
+    for name in ["", " ", "\t \n", "\u{a0}\u{2003}"] {
+        let (fmu, log) = Fmu::try_new(name, &guid(), None, false);
+        assert!(fmu.is_none(), "{name:?} was accepted");
+        log.expect(fmi2Error, "instanceName is empty or only whitespace");
+    }
+    let (fmu, _) = Fmu::try_new(" a ", &guid(), None, false);
+    assert!(fmu.is_some(), "a name with spaces around it is a name");
+}
+
+#[test]
+fn set_debug_logging_switches_only_the_listed_categories() {
+    let fmu = Fmu::new("x"); // loggingOn = false
+    assert_eq!(set_debug_logging(&fmu, true, &[c"logEvents"]), fmi2OK);
+    assert_eq!(
+        set_debug_logging(&fmu, true, &[c"logStatusWarning"]),
+        fmi2OK
+    );
+    fmu.init(0.0, None);
+    // logEvents is still on after another category was enabled
+    fmu.log.expect(fmi2OK, "initialized at t");
+    assert_eq!(
+        set_debug_logging(&fmu, false, &[c"logStatusWarning"]),
+        fmi2OK
+    );
+    assert_eq!(fmu.terminate(), fmi2OK);
+    fmu.log.expect(fmi2OK, "terminated");
+    // logAll on and off again leaves the single categories as they were
+    assert_eq!(set_debug_logging(&fmu, true, &[c"logAll"]), fmi2OK);
+    assert_eq!(set_debug_logging(&fmu, false, &[c"logAll"]), fmi2OK);
+    assert_eq!(fmu.reset(), fmi2OK);
+    assert!(!fmu.log.take().is_empty(), "logEvents survived logAll off");
+    assert_eq!(set_debug_logging(&fmu, false, &[c"logEvents"]), fmi2OK);
+    fmu.init(0.0, None);
+    assert!(fmu.log.take().is_empty(), "logEvents is off now");
+}
+
+#[test]
+fn log_status_error_can_be_switched_off_and_on() {
+    let fmu = Fmu::new("x"); // errors are logged even with loggingOn = false
+    assert_eq!(set_debug_logging(&fmu, false, &[c"logStatusError"]), fmi2OK);
+    assert_eq!(fmu.step(0.0, 0.1), fmi2Error);
+    assert!(fmu.log.take().is_empty(), "logStatusError is off");
+    assert_eq!(set_debug_logging(&fmu, true, &[c"logStatusError"]), fmi2OK);
+    assert_eq!(fmu.step(0.0, 0.1), fmi2Error);
+    fmu.log.expect(fmi2Error, "Illegal call sequence");
+
+    // nCategories = 0 switches every category, logStatusError too
+    let fmu = Fmu::with_logging("x");
+    fmu.log.expect(fmi2OK, "instantiated");
+    assert_eq!(set_debug_logging(&fmu, false, &[]), fmi2OK);
+    assert_eq!(fmu.step(0.0, 0.1), fmi2Error);
+    assert!(fmu.log.take().is_empty(), "all off");
+    assert_eq!(set_debug_logging(&fmu, true, &[]), fmi2OK);
+    assert_eq!(fmu.step(0.0, 0.1), fmi2Error);
+    fmu.log.expect(fmi2Error, "Illegal call sequence");
+}
+
+#[test]
+fn an_unknown_category_is_a_warning_and_the_known_ones_still_apply() {
+    let fmu = Fmu::new("x");
+    assert_eq!(
+        set_debug_logging(&fmu, true, &[c"logNope", c"logEvents"]),
+        fmi2Warning
+    );
+    let warned = fmu.log.expect(
+        fmi2Warning,
+        "fmi2SetDebugLogging: unknown log category \"logNope\" ignored; the FMU declares logEvents",
+    );
+    assert_eq!(warned.len(), 1);
+    fmu.init(0.0, None);
+    // logEvents was enabled by the same call
+    fmu.log.expect(fmi2OK, "initialized at t");
+    assert_eq!(fmu.step(0.0, 0.1), fmi2OK, "the instance is usable");
 }

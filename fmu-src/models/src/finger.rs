@@ -50,8 +50,8 @@ fmi2::variables! {
         finish_fraction: Real { vr: 109, causality: Parameter, variability: Fixed, initial: Exact, start: 0.01, min: 0.0, max: 1.0 },
         /// maximum transformation strain H (Table II), upper bound of the wire's pre-strain
         H_max: Real { vr: 110, causality: Parameter, variability: Fixed, initial: Exact, start: 0.035, min: 0.0 },
-        /// number of SMA tendons acting in parallel (whole number)
-        n_wires: Real { vr: 111, causality: Parameter, variability: Fixed, initial: Exact, start: 2.0, min: 1.0 },
+        /// number of SMA tendons acting in parallel: a whole number, so an Integer (1..=1000, the physics' range)
+        n_wires: Integer { vr: 111, causality: Parameter, variability: Fixed, initial: Exact, start: 2, min: 1, max: 1000 },
         /// wire diameter, m
         d_wire: Real { vr: 112, causality: Parameter, variability: Fixed, initial: Exact, start: 0.0001, unit: "m", min: 0.0 },
         /// wire length (stress-free austenite at T_ref), m
@@ -127,7 +127,7 @@ fn param_array(v: &FingerVars) -> [f64; N_FIELDS] {
         v.T_ref,
         v.finish_fraction,
         v.H_max,
-        v.n_wires,
+        f64::from(v.n_wires),
         v.d_wire,
         v.L_wire,
         v.eps_horizontal,
@@ -238,6 +238,12 @@ mod tests {
         for (var, field) in params.iter().zip(sma_physics::FIELDS.iter()) {
             let tunable = var.variability == Variability::Tunable;
             assert_eq!(tunable, field.tunable, "{} vs {}", var.name, field.name);
+            if field.name == "wire.count" {
+                // the one whole-number field: Integer, dimensionless
+                assert!(matches!(var.ty, VarType::Integer { .. }), "{}", var.name);
+                assert_eq!(field.unit, "1");
+                continue;
+            }
             let VarType::Real { unit, .. } = var.ty else {
                 panic!("{} must be Real", var.name)
             };

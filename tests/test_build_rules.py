@@ -1,0 +1,67 @@
+"""Promises the build keeps, not only the code: fmi2 refuses panic = "abort" (its
+panic -> fmi2Fatal guarantee needs unwinding), `unsafe` is denied in every crate but fmi2, and
+the counting allocator and test hooks of fmi2 stay out of the release FMUs; the FMU crates'
+descriptions are clean."""
+
+import json
+import os
+import re
+import subprocess
+import tomllib
+
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+FMU_PACKAGES = ("sma-finger", "sma-pid", "sma-wire-thermal")
+TEST_FEATURE = "test-support"
+
+
+def cargo(*args):
+    return subprocess.run(["cargo", *args], cwd=REPO, capture_output=True, text=True)
+
+
+def toml(path):
+    with open(os.path.join(REPO, path), "rb") as f:
+        return tomllib.load(f)
+
+
+def test_fmi2_does_not_build_with_panic_abort():
+    # A target directory of its own: the abort build must not displace the normal artifacts.
+    result = cargo("check", "-q", "-p", "fmi2", "--lib", "--config", 'profile.dev.panic="abort"',
+                   "--target-dir", os.path.join(REPO, "target", "panic-abort-check"))
+    assert result.returncode != 0, "fmi2 built with panic = \"abort\""
+    assert 'fmi2 needs panic = "unwind"' in result.stderr, result.stderr[-2000:]
+
+
+def test_unsafe_code_is_denied_in_every_crate_but_fmi2():
+    workspace = toml("Cargo.toml")["workspace"]
+    assert workspace["lints"]["rust"]["unsafe_code"] in ("deny", "forbid")
+    for member in workspace["members"]:
+        manifest = toml(os.path.join(member, "Cargo.toml"))
+        lints = manifest.get("lints", {})
+        if manifest["package"]["name"] == "fmi2":
+            # it holds the project's unsafe (and its lib.rs makes every block documented)
+            assert lints.get("workspace") is not True
+        else:
+            assert lints.get("workspace") is True, f"{member} does not inherit the workspace lints"
+    with open(os.path.join(REPO, "fmu-src/fmi2/src/lib.rs")) as f:
+        assert "#![deny(clippy::undocumented_unsafe_blocks)]" in f.read()
+
+
+def test_release_fmus_link_no_counting_allocator():
+    args = ["build", "--release", "--message-format=json"]
+    for p in FMU_PACKAGES:
+        args += ["-p", p]
+    result = cargo(*args)
+    assert result.returncode == 0, result.stderr[-2000:]
+    messages = [json.loads(line) for line in result.stdout.splitlines() if line.startswith("{")]
+    fmi2 = [m for m in messages
+            if m.get("reason") == "compiler-artifact" and m["target"]["name"] == "fmi2"]
+    assert len(fmi2) == 1, "one fmi2 library for the three FMUs"
+    assert TEST_FEATURE not in fmi2[0]["features"]
+    rlib = next(f for f in fmi2[0]["filenames"] if f.endswith(".rlib"))
+    # The release profile's LTO leaves LLVM bitcode in the rlib, which binutils' nm cannot
+    # read; its metadata and bitcode still name every item, so the bytes are searched.
+    with open(rlib, "rb") as f:
+        content = f.read()
+    assert b"resource_dir" in content, "the search must find the crate's own items, or it proves nothing"
+    for needle in (b"alloc_count", b"CountingAllocator", b"outstanding_fmu_states"):
+        assert needle not in content, f"{needle.decode()} is in the fmi2 library of the release FMUs"
