@@ -59,9 +59,12 @@ def test_release_fmus_link_no_counting_allocator():
     assert TEST_FEATURE not in fmi2[0]["features"]
     rlib = next(f for f in fmi2[0]["filenames"] if f.endswith(".rlib"))
     # The release profile's LTO leaves LLVM bitcode in the rlib, which binutils' nm cannot
-    # read; its metadata and bitcode still name every item, so the bytes are searched.
+    # read; the bitcode's string table still holds every function's mangled name, so the bytes
+    # are searched for mangled path segments (the bare names also occur in the metadata, which
+    # records configured-out items for diagnostics). The generic test hook
+    # ffi::outstanding_fmu_states has no code in the rlib either way; its #[cfg] keeps it out.
     with open(rlib, "rb") as f:
         content = f.read()
-    assert b"resource_dir" in content, "the search must find the crate's own items, or it proves nothing"
-    for needle in (b"alloc_count", b"CountingAllocator", b"outstanding_fmu_states"):
+    assert b"3uri12resource_dir" in content, "the search must find the crate's own functions, or it proves nothing"
+    for needle in (b"11alloc_count", b"alloc_count..CountingAllocator"):
         assert needle not in content, f"{needle.decode()} is in the fmi2 library of the release FMUs"

@@ -241,8 +241,12 @@ def test_a_state_of_another_instance_is_refused(path, profile):
     a = fresh(path, profile, "own_a")
     b = fresh(path, profile, "own_b")
     try:
+        # fmpy loads each instance's library from its own directory: two copies of the
+        # library, whose first states sit in the same slot with the same generation
+        own = b.fmu.getFMUState()
         state = a.fmu.getFMUState()
         assert_error_logged(b, lambda: b.fmu.setFMUState(state), "belongs to another instance")
+        b.fmu.setFMUState(own)
         a.fmu.setFMUState(state)
         a.fmu.freeFMUState(state)
     finally:

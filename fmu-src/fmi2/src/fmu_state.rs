@@ -13,17 +13,12 @@
 //! Bytes of another format version, another model (GUID), truncated or with any byte
 //! changed are refused with a message saying which.
 //!
-//! The handle given to the master is a number, not an address: the slot of the snapshot in
-//! the instance's table, the slot's generation and the instance's number, packed into the
-//! pointer-sized `fmi2FMUstate`. It is decoded and checked, never dereferenced. Freeing a
-//! snapshot bumps its slot's generation, so a freed handle is refused even when the slot
-//! holds a newer snapshot, and a handle of another instance (or a made-up value) is refused
-//! by the instance number. At most [`MAX_FMU_STATES`] snapshots live at once per instance;
-//! FreeInstance frees whatever the master did not.
+//! The snapshots live in the instance's handle table ([`crate::handles`]), which gives the
+//! master numbers, not addresses; FreeInstance frees whatever the master did not.
 
 use std::ffi::c_void;
-use std::sync::atomic::{AtomicU32, Ordering};
 
+pub(crate) use crate::handles::FmuStates;
 use crate::instance::{Answer, Failure, Instance};
 use crate::logging::Logger;
 use crate::model::{Model, Variables};
@@ -40,164 +35,6 @@ fn fnv1a(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, b| {
         (h ^ *b as u64).wrapping_mul(0x0000_0100_0000_01b3)
     })
-}
-
-/// Most FMU states one instance holds at once. A master that never frees its states gets a
-/// clear fmi2Error from fmi2GetFMUstate instead of growing the process without bound.
-pub const MAX_FMU_STATES: usize = 1024;
-
-const _: () = assert!(
-    usize::BITS == 64,
-    "an FMU-state handle packs slot, generation and instance number into 64 bits"
-);
-const _: () = assert!(MAX_FMU_STATES < SLOT_LIMIT);
-
-/// Handle layout, from the least significant bit: slot index + 1 (16 bits, so a handle is
-/// never NULL), the slot's generation (32 bits), the instance number (16 bits).
-const SLOT_BITS: u32 = 16;
-const GENERATION_BITS: u32 = 32;
-/// Slots a table can have (index + 1 must fit its 16 bits).
-const SLOT_LIMIT: usize = (1 << SLOT_BITS) - 1;
-
-/// Numbers instances so that a handle names its instance. The only process-wide value of
-/// the layer: it orders nothing and is read by no one else.
-static NEXT_OWNER: AtomicU32 = AtomicU32::new(1);
-
-fn next_owner() -> u16 {
-    loop {
-        // 0 is never an instance's number, so small made-up values are never "ours".
-        let n = NEXT_OWNER.fetch_add(1, Ordering::Relaxed) as u16;
-        if n != 0 {
-            return n;
-        }
-    }
-}
-
-/// One slot of the table: its current generation and, while taken, the snapshot's bytes.
-#[derive(Debug)]
-struct Slot {
-    generation: u32,
-    bytes: Option<Vec<u8>>,
-}
-
-/// The snapshots an instance handed out and the master has not freed.
-#[derive(Debug)]
-pub(crate) struct FmuStates {
-    /// this instance's number (never 0)
-    owner: u16,
-    slots: Vec<Slot>,
-    /// indices of empty slots, reused before the table grows
-    vacant: Vec<usize>,
-    live: usize,
-}
-
-impl Default for FmuStates {
-    fn default() -> FmuStates {
-        FmuStates {
-            owner: next_owner(),
-            slots: Vec::new(),
-            vacant: Vec::new(),
-            live: 0,
-        }
-    }
-}
-
-/// The index of a live slot, from [`FmuStates::check`].
-struct Checked(usize);
-
-impl FmuStates {
-    fn handle(&self, index: usize) -> *mut c_void {
-        let generation = self.slots[index].generation as u64;
-        let packed = (index as u64 + 1)
-            | generation << SLOT_BITS
-            | (self.owner as u64) << (SLOT_BITS + GENERATION_BITS);
-        // An integer, not an address: `check` decodes it; nothing ever dereferences it.
-        std::ptr::without_provenance_mut(packed as usize)
-    }
-
-    /// The slot of the live snapshot `handle` names, or why there is none.
-    fn check(&self, handle: *mut c_void) -> Answer<Checked> {
-        let packed = handle.addr() as u64;
-        let slot = (packed & ((1 << SLOT_BITS) - 1)) as usize;
-        let generation = (packed >> SLOT_BITS) as u32;
-        let owner = (packed >> (SLOT_BITS + GENERATION_BITS)) as u16;
-        if owner != self.owner {
-            return Err(Failure::error(format!(
-                "FMU state {handle:?} was not created by this instance: it belongs to another instance or is no FMU-state handle"
-            )));
-        }
-        let found = slot
-            .checked_sub(1)
-            .and_then(|i| self.slots.get(i).map(|s| (i, s)));
-        match found {
-            Some((i, s)) if s.generation == generation && s.bytes.is_some() => Ok(Checked(i)),
-            Some((_, s)) if generation != 0 && generation < s.generation => {
-                Err(Failure::error(format!(
-                    "FMU state {handle:?} was freed (fmi2FreeFMUstate); a freed state cannot be used again"
-                )))
-            }
-            _ => Err(Failure::error(format!(
-                "FMU state {handle:?} was not created by this instance: it names no state it handed out"
-            ))),
-        }
-    }
-
-    /// Stores `bytes` in the snapshot `existing` (if non-NULL, it must be ours and live) or
-    /// in a new one.
-    fn store(&mut self, existing: *mut c_void, bytes: Vec<u8>) -> Answer<*mut c_void> {
-        if !existing.is_null() {
-            let Checked(i) = self.check(existing)?;
-            self.slots[i].bytes = Some(bytes);
-            return Ok(existing);
-        }
-        if self.live >= MAX_FMU_STATES {
-            return Err(Failure::error(format!(
-                "this instance holds {MAX_FMU_STATES} FMU states, the most it keeps; free one with fmi2FreeFMUstate (or overwrite one by passing it to fmi2GetFMUstate)"
-            )));
-        }
-        let i = match self.vacant.pop() {
-            Some(i) => i,
-            None if self.slots.len() < SLOT_LIMIT => {
-                self.slots.push(Slot {
-                    generation: 1,
-                    bytes: None,
-                });
-                self.slots.len() - 1
-            }
-            None => {
-                return Err(Failure::error(
-                    "this instance has used up its FMU-state slots (each was reused 2^32 times)",
-                ));
-            }
-        };
-        self.slots[i].bytes = Some(bytes);
-        self.live += 1;
-        Ok(self.handle(i))
-    }
-
-    fn bytes(&self, handle: *mut c_void) -> Answer<&[u8]> {
-        let Checked(i) = self.check(handle)?;
-        Ok(self.slots[i].bytes.as_deref().unwrap_or_default())
-    }
-
-    /// Frees the snapshot `handle` names; the slot's next snapshot gets a new generation.
-    fn free(&mut self, handle: *mut c_void) -> Answer {
-        let Checked(i) = self.check(handle)?;
-        let slot = &mut self.slots[i];
-        slot.bytes = None;
-        self.live -= 1;
-        // A slot whose generation would wrap is retired, so no handle value ever returns.
-        if let Some(next) = slot.generation.checked_add(1) {
-            slot.generation = next;
-            self.vacant.push(i);
-        }
-        Ok(())
-    }
-
-    #[cfg(feature = "test-support")]
-    pub(crate) fn len(&self) -> usize {
-        self.live
-    }
 }
 
 /// A snapshot's content, decoded and checked.

@@ -8,6 +8,7 @@
 //! - [`state`]: the Co-Simulation state machine (§4.2.4) and per-state settability;
 //! - [`instance`]: one instance in safe Rust: life cycle, checked get/set, DoStep;
 //! - `fmu_state`: FMU-state snapshots and their versioned, checksummed bytes;
+//! - `handles`: the FMU-state handles, generation-counted slots of a per-instance table;
 //! - [`logging`]: the master's logger, filtered by `loggingOn` and categories;
 //! - [`uri`]: `fmuResourceLocation` parsing;
 //! - [`check`]: declaration checks, at compile time and at run time;
@@ -43,6 +44,7 @@ mod exports;
 #[doc(hidden)]
 pub mod ffi;
 mod fmu_state;
+mod handles;
 pub mod instance;
 pub mod logging;
 pub mod model;
@@ -53,6 +55,6 @@ pub mod uri;
 pub mod vars_macro;
 
 pub use check::{check_declaration, check_model};
-pub use fmu_state::MAX_FMU_STATES;
+pub use handles::MAX_FMU_STATES;
 pub use logging::STANDARD_LOG_CATEGORIES;
 pub use model::{Model, Variables};

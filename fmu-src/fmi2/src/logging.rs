@@ -7,8 +7,8 @@
 //! Each category is switched on its own: `loggingOn` of fmi2Instantiate switches all of them,
 //! except that `logStatusError` and `logStatusFatal` start on even with `loggingOn = false`
 //! (errors are not debug output); fmi2SetDebugLogging with categories switches exactly the
-//! listed ones and leaves the others as they were, and without categories switches all,
-//! the error categories too (as the Reference FMUs do). Nothing is formatted unless it will
+//! listed ones and leaves the others as they were (`logAll` stands for all of them), and
+//! without categories switches all, the error categories too (as the Reference FMUs do). Nothing is formatted unless it will
 //! be sent, so logging costs nothing on the happy path.
 
 use std::ffi::{CStr, CString, c_void};
@@ -28,7 +28,7 @@ pub enum LogCategory {
     StatusDiscard,
     StatusError,
     StatusFatal,
-    /// enabling it enables every category
+    /// switching it switches every category (it is an alias; nothing is logged in it)
     All,
 }
 
@@ -199,6 +199,7 @@ impl Logger {
                 .iter()
                 .position(|(declared, _)| declared.as_bytes() == name);
             match found {
+                Some(_) if name == LogCategory::All.name().as_bytes() => mask |= self.all_bits(),
                 Some(i) if i < 64 => mask |= 1 << i,
                 _ => unknown.push(format!("\"{}\"", String::from_utf8_lossy(name))),
             }
@@ -224,8 +225,7 @@ impl Logger {
         if self.callback.is_none() {
             return false;
         }
-        let enabled = self.enabled.load(Ordering::Relaxed);
-        enabled & (self.bits[category as usize] | self.bits[LogCategory::All as usize]) != 0
+        self.enabled.load(Ordering::Relaxed) & self.bits[category as usize] != 0
     }
 
     /// Sends `text` if its category passes the filter.

@@ -763,14 +763,19 @@ fn set_debug_logging_switches_only_the_listed_categories() {
     );
     assert_eq!(fmu.terminate(), fmi2OK);
     fmu.log.expect(fmi2OK, "terminated");
-    // logAll on and off again leaves the single categories as they were
+    // logAll stands for every category: off switches logEvents (and errors) off too
     assert_eq!(set_debug_logging(&fmu, true, &[c"logAll"]), fmi2OK);
     assert_eq!(set_debug_logging(&fmu, false, &[c"logAll"]), fmi2OK);
     assert_eq!(fmu.reset(), fmi2OK);
-    assert!(!fmu.log.take().is_empty(), "logEvents survived logAll off");
-    assert_eq!(set_debug_logging(&fmu, false, &[c"logEvents"]), fmi2OK);
+    assert_eq!(fmu.step(0.0, 0.1), fmi2Error);
+    assert_eq!(fmu.reset(), fmi2OK);
+    assert!(
+        fmu.log.take().is_empty(),
+        "every category is off after logAll off"
+    );
+    assert_eq!(set_debug_logging(&fmu, true, &[c"logEvents"]), fmi2OK);
     fmu.init(0.0, None);
-    assert!(fmu.log.take().is_empty(), "logEvents is off now");
+    fmu.log.expect(fmi2OK, "initialized at t");
 }
 
 #[test]
