@@ -13,13 +13,12 @@
 //! Bytes of another format version, another model (GUID), truncated or with any byte
 //! changed are refused with a message saying which.
 //!
-//! The handle given to the master is the address of a boxed snapshot the instance owns. It
-//! is only ever compared with the addresses the instance handed out, never dereferenced,
-//! so a foreign or stale handle is an error, not undefined behaviour; FreeInstance frees
-//! whatever the master did not.
+//! The snapshots live in the instance's handle table ([`crate::handles`]), which gives the
+//! master numbers, not addresses; FreeInstance frees whatever the master did not.
 
 use std::ffi::c_void;
 
+pub(crate) use crate::handles::FmuStates;
 use crate::instance::{Answer, Failure, Instance};
 use crate::logging::Logger;
 use crate::model::{Model, Variables};
@@ -36,66 +35,6 @@ fn fnv1a(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, b| {
         (h ^ *b as u64).wrapping_mul(0x0000_0100_0000_01b3)
     })
-}
-
-/// One snapshot: its serialized bytes.
-#[derive(Debug)]
-pub(crate) struct Snapshot {
-    bytes: Vec<u8>,
-}
-
-/// The snapshots an instance handed out and the master has not freed.
-#[derive(Debug, Default)]
-pub(crate) struct FmuStates {
-    #[expect(
-        clippy::vec_box,
-        reason = "a snapshot's address is its handle, so it must not move when the Vec grows"
-    )]
-    owned: Vec<Box<Snapshot>>,
-}
-
-impl FmuStates {
-    fn handle(s: &Snapshot) -> *mut c_void {
-        s as *const Snapshot as *mut c_void
-    }
-
-    fn position(&self, handle: *mut c_void) -> Option<usize> {
-        self.owned.iter().position(|s| Self::handle(s) == handle)
-    }
-
-    /// Stores `bytes` in the snapshot `existing` (if non-NULL, it must be ours) or in a new one.
-    fn store(&mut self, existing: *mut c_void, bytes: Vec<u8>) -> Answer<*mut c_void> {
-        if existing.is_null() {
-            let snapshot = Box::new(Snapshot { bytes });
-            let handle = Self::handle(&snapshot);
-            self.owned.push(snapshot);
-            return Ok(handle);
-        }
-        match self.position(existing) {
-            Some(i) => {
-                self.owned[i].bytes = bytes;
-                Ok(existing)
-            }
-            None => Err(unknown_handle(existing)),
-        }
-    }
-
-    fn bytes(&self, handle: *mut c_void) -> Answer<&[u8]> {
-        match self.position(handle) {
-            Some(i) => Ok(&self.owned[i].bytes),
-            None => Err(unknown_handle(handle)),
-        }
-    }
-
-    pub(crate) fn len(&self) -> usize {
-        self.owned.len()
-    }
-}
-
-fn unknown_handle(handle: *mut c_void) -> Failure {
-    Failure::error(format!(
-        "FMU state {handle:?} was not created by this instance (or was already freed)"
-    ))
 }
 
 /// A snapshot's content, decoded and checked.
@@ -260,13 +199,7 @@ impl<M: Model> Instance<M> {
         if handle.is_null() {
             return Ok(());
         }
-        match self.fmu_states.position(handle) {
-            Some(i) => {
-                self.fmu_states.owned.swap_remove(i);
-                Ok(())
-            }
-            None => Err(unknown_handle(handle)),
-        }
+        self.fmu_states.free(handle)
     }
 
     pub(crate) fn serialized_fmu_state(&self, handle: *mut c_void) -> Answer<&[u8]> {
@@ -274,13 +207,10 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2DeSerializeFMUstate`: the bytes are fully decoded (so checked) before they are
-    /// accepted, into `existing` or a new snapshot.
-    pub(crate) fn deserialize_fmu_state(
-        &mut self,
-        bytes: &[u8],
-        existing: *mut c_void,
-    ) -> Answer<*mut c_void> {
+    /// accepted, always into a new snapshot (spec 2.1.8: it "constructs a copy of the FMU
+    /// state"; whatever `*FMUstate` held on entry is left alone).
+    pub(crate) fn deserialize_fmu_state(&mut self, bytes: &[u8]) -> Answer<*mut c_void> {
         decode::<M>(bytes).map_err(Failure::error)?;
-        self.fmu_states.store(existing, bytes.to_vec())
+        self.fmu_states.store(std::ptr::null_mut(), bytes.to_vec())
     }
 }

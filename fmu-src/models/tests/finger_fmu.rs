@@ -1,6 +1,9 @@
 //! SmaFinger through its exported functions: the step cap (issue #8 items 1, 3), outputs
 //! that follow a tunable (item 6) and restored states that must agree with their variables
 //! (item 5).
+// Drives the FMU through its exported C functions as a master does: the calls are `unsafe`,
+// like the fmi2 layer's own tests whose harness this shares (a SAFETY line on each block).
+#![allow(unsafe_code)]
 
 #[path = "../../fmi2/tests/common/mod.rs"]
 mod common;

@@ -1,5 +1,8 @@
 //! SmaPid through its exported functions: half-set limits in initialization mode (issue #8
 //! item 2) and the per-step sample cap (items 1, 3).
+// Drives the FMU through its exported C functions as a master does: the calls are `unsafe`,
+// like the fmi2 layer's own tests whose harness this shares (a SAFETY line on each block).
+#![allow(unsafe_code)]
 
 #[path = "../../fmi2/tests/common/mod.rs"]
 mod common;

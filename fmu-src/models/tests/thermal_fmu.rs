@@ -1,5 +1,8 @@
 //! SmaWireThermal through its exported functions: a driver time constant made small during
 //! the run cannot make a step run without end (issue #8 item 1).
+// Drives the FMU through its exported C functions as a master does: the calls are `unsafe`,
+// like the fmi2 layer's own tests whose harness this shares (a SAFETY line on each block).
+#![allow(unsafe_code)]
 
 #[path = "../../fmi2/tests/common/mod.rs"]
 mod common;
