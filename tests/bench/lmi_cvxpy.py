@@ -9,8 +9,11 @@ maximum relative gain difference.
 
 Timing per run = problem construction + cvxpy canonicalisation + solve + verification, the
 same scope as the Rust figure (set-up + solve + verification). Median over the same number of
-runs. Usage: .venv/bin/python tests/bench/lmi_cvxpy.py [path/to/sma-tune-bench.json]
+runs. Usage: .venv/bin/python tests/bench/lmi_cvxpy.py [--readme] [path/to/sma-tune-bench.json]
+
+It ends with the README's table in markdown; --readme writes it into README.md.
 """
+import argparse
 import glob
 import json
 import os
@@ -22,11 +25,13 @@ import numpy as np
 import scipy.linalg as sl
 
 TOL = 1e-10
+README_TABLE = "lmi-bench"
+OBJECTIVES = {"min_gamma": "min γ", "min_trace": "min trace"}
 
 
-def find_json():
-    if len(sys.argv) > 1:
-        return sys.argv[1]
+def find_json(path=None):
+    if path:
+        return path
     root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
     cands = []
     if os.environ.get("CARGO_TARGET_DIR"):
@@ -123,8 +128,23 @@ def time_case(case, form, runs):
     return out, float(np.median(times)) * 1e3, float(np.median(solver_times)) * 1e3
 
 
+def markdown_row(case, rust_ms, medians, dks):
+    """One README row: case, Rust time, both cvxpy times with their ratio, max gain difference."""
+    n = len(case["vertices"])
+    what = f"{OBJECTIVES.get(case['objective'], case['objective'])}, {n} vert{'ex' if n == 1 else 'ices'}"
+    cells = [f"{m:.3g} ms ({m / rust_ms:.1f}×)" if m is not None else "failed" for m in medians]
+    dk = f"{max(dks):.0e}".replace("e-0", "e-") if dks else "—"
+    return f"| {what} | {rust_ms:.3g} ms | {cells[0]} | {cells[1]} | {dk} |"
+
+
 def main():
-    path = find_json()
+    parser = argparse.ArgumentParser(description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("json", nargs="?", help="the Rust bench's sma-tune-bench.json")
+    parser.add_argument("--readme", action="store_true",
+                        help="also write the markdown table into README.md (between its markers)")
+    args = parser.parse_args()
+    path = find_json(args.json)
     data = json.load(open(path))
     runs = data["runs"]
     print(f"data: {path}")
@@ -136,24 +156,38 @@ def main():
     print(f"{'':<33} | {'cvxpy, per-vertex form':^32} | {'cvxpy, shared-quadratic form':^32} |")
     print(hdr)
     worst = 0.0
+    rows = []
     for case in data["cases"]:
         rust = case["rust"]
         Kr = np.array(rust["K"])
         cols = []
+        medians, dks = [], []
         bound_c = float("nan")
         for form in ("per_vertex", "shared"):
             (K, bound, _, status), med, med_solver = time_case(case, form, runs)
             if K is None or status != cp.OPTIMAL:
                 cols.append(f"{med:>7.2f} {med_solver:>8.2f} {'':>5} {status:>8}")
+                medians.append(None)
                 continue
             dk = float(np.max(np.abs(K - Kr) / np.abs(Kr)))
             worst = max(worst, dk)
             bound_c = bound
+            medians.append(med)
+            dks.append(dk)
             cols.append(f"{med:>7.2f} {med_solver:>8.2f} {med / rust['median_ms']:>4.1f}x {dk:>8.1e}")
+        rows.append(markdown_row(case, rust["median_ms"], medians, dks))
         form_r = {"PerVertex": "pv", "SharedQuadratic": "shared"}.get(rust.get("formulation", ""), "?")
         print(f"{case['name']:<13} {len(case['vertices']):>4} {rust['median_ms']:>7.3f} {form_r:>6} | "
               f"{cols[0]} | {cols[1]} | {rust['bound']:>14.7e} {bound_c:>14.7e}")
     print(f"max relative gain difference Rust vs cvxpy over all cases: {worst:.2e}")
+    markdown = "\n".join(["| case | Rust | cvxpy (per-vertex form) | cvxpy (same shared form) | max ΔK |",
+                           "|---|---|---|---|---|"] + rows)
+    print()
+    print(markdown)
+    if args.readme:
+        sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+        import readme_table  # tests/readme_table.py
+        readme_table.write(README_TABLE, markdown)
 
 
 if __name__ == "__main__":

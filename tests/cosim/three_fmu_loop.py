@@ -1,6 +1,6 @@
 """Runs the three-FMU loop (cosim/system.py) on every master and prints the final angle.
 
-    python tests/cosim/three_fmu_loop.py [--dist dist] [--phi-ref 10] [MASTER ...]
+    python tests/cosim/three_fmu_loop.py [--dist dist] [--phi-ref 10] [--readme] [MASTER ...]
 
 MASTER is any of fmpy, libcosim, ecos, ssp, container (default: all). The scripted masters
 get system.components() / CONNECTIONS / RECORD directly; "ssp" writes the .ssp (cosim/ssp.py)
@@ -11,6 +11,8 @@ container (cosim/container.py) and runs it with fmpy's simulate_fmu. Generated f
 Every run returns a structured array with `time` and one "<component>.<variable>" column per
 recorded pair. The scripted masters and the container have rows t = 0, h, ..., T;
 simulate_ssp has rows t = h, ..., T (it does not record the initial state).
+
+It prints the README's runner table as markdown too; --readme writes it into README.md.
 """
 
 import argparse
@@ -24,6 +26,7 @@ if __package__ in (None, ""):
     from cosim import bounds, container, ecos_master, fmpy_master, libcosim_master, ssp, system
 else:
     from . import bounds, container, ecos_master, fmpy_master, libcosim_master, ssp, system
+import readme_table  # noqa: E402  (tests/readme_table.py; tests/ is on the path either way)
 
 MASTERS = ("fmpy", "libcosim", "ecos", "ssp", "container")
 DEFAULT_OUT = os.path.join("out", "three_fmu_loop")
@@ -97,12 +100,43 @@ def table(results, phi_ref, dist, step_size):
     return "\n".join(lines)
 
 
+# The "what runs" column of the README table.
+DESCRIPTIONS = {
+    "fmpy": "`tests/cosim/fmpy_master.py`",
+    "libcosim": "`libcosim_master.py`, in a subprocess",
+    "ecos": "`ecos_master.py`, in a subprocess",
+    "ssp": "the `.ssp`, run by `fmpy.ssp.simulate_ssp`",
+    "container": "the fmu-manipulation-toolbox container, run by `fmpy.simulate_fmu`",
+}
+README_TABLE = "three-fmu-loop"
+
+
+def _deg(x):
+    return "0" if x == 0 else f"{x:.2g}°"
+
+
+def markdown_table(results, dist, step_size):
+    """The README's runner table: final angle, max difference from fmpy and its bound."""
+    reference = results.get("fmpy")
+    lines = ["| runner | what runs | φ(20 s) | max \\|Δφ\\| | bound |", "|---|---|---|---|---|"]
+    for master, result in results.items():
+        diff = limit = "—"
+        if reference is not None and master != "fmpy":
+            diff = _deg(max_difference(result, reference))
+            limit = _deg(bound(master, reference, dist, step_size))
+        lines.append(f"| `{master}` | {DESCRIPTIONS[master]} | {result['finger.phi'][-1]:.4f}° "
+                     f"| {diff} | {limit} |")
+    return "\n".join(lines)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("masters", nargs="*", metavar="MASTER",
                         help=f"any of {', '.join(MASTERS)} (default: all)")
     system.add_run_arguments(parser, DEFAULT_OUT, "folder for the .ssp and the container")
+    parser.add_argument("--readme", action="store_true",
+                        help="also write the markdown table into README.md (between its markers)")
     args = parser.parse_args()
     unknown = sorted(set(args.masters) - set(MASTERS))
     if unknown:
@@ -111,6 +145,15 @@ def main():
     results = {m: run(m, args.dist, args.out, args.phi_ref, args.stop_time, args.step)
                for m in masters}
     print(table(results, args.phi_ref, args.dist, args.step))
+    markdown = markdown_table(results, args.dist, args.step)
+    print()
+    print(markdown)
+    if args.readme:
+        defaults = (args.phi_ref, args.stop_time, args.step) == (
+            system.PHI_REF_DEG, system.STOP_TIME, system.STEP_SIZE)
+        if masters != list(MASTERS) or not defaults:
+            parser.error("--readme needs all five runners and the default experiment")
+        readme_table.write(README_TABLE, markdown)
 
 
 if __name__ == "__main__":

@@ -194,6 +194,7 @@ fn main() {
         fmi,
         core,
     );
+    let (sweep_fmi, sweep_core) = (fmi, core);
     drop(fmu);
 
     let fmu = Fmu::new(&lib);
@@ -205,4 +206,29 @@ fn main() {
         },
     );
     report("fmi2DoStep alone, input held at 91.5 degC:", fmi, core);
+    let (held_fmi, held_core) = (fmi, core);
+    println!();
+    println!("{}", markdown_table(sweep_fmi, sweep_core, held_fmi, held_core));
+}
+
+/// The README's table, ready to paste.
+fn markdown_table(sweep_fmi: f64, sweep_core: f64, held_fmi: f64, held_core: f64) -> String {
+    let vs = |fmi: f64, core: f64| format!("{:+.1} %", (fmi / core - 1.0) * 100.0);
+    [
+        "| path | ns/step | vs core |".to_string(),
+        "|---|---|---|".to_string(),
+        format!(
+            "| physics core, `Plant::advance` + outputs, input sweeping 23–100 °C | {sweep_core:.1} | — |"
+        ),
+        format!(
+            "| FMU, `fmi2SetReal` + `fmi2DoStep` + `fmi2GetReal`, same input | {sweep_fmi:.1} | {} |",
+            vs(sweep_fmi, sweep_core)
+        ),
+        format!("| physics core, input held at 91.5 °C | {held_core:.1} | — |"),
+        format!(
+            "| FMU, `fmi2DoStep` alone, same input | {held_fmi:.1} | {} |",
+            vs(held_fmi, held_core)
+        ),
+    ]
+    .join("\n")
 }
