@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
 # The whole test suite, runnable on a fresh machine: installs what is missing (system
-# packages when root, the Python venv), then formatting, lints, the Rust tests and the
-# Python tests that drive the FMUs through fmpy. Exits non-zero on the first failure.
+# packages when root, the Python venv), then formatting, lints, the Rust tests, the
+# Python tests that drive the FMUs through fmpy, a valgrind memcheck of the FMUs and a bounded
+# run of the fuzz targets. Exits non-zero on the first failure.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 # libclang: bindgen, run by the fmi-sys build script (dev-dependency of fmi2 and, via `fmi`, of
 # packaging); libclang1-14 alone lacks stddef.h, libclang-common-14-dev provides it.
-SYSTEM_PACKAGES=(libopenblas-dev libtbb12 binutils libclang1-14 libclang-common-14-dev)
+# valgrind: tests/memcheck; g++: libfuzzer-sys compiles libFuzzer (C++) for fuzz/.
+SYSTEM_PACKAGES=(libopenblas-dev libtbb12 binutils libclang1-14 libclang-common-14-dev valgrind g++)
 
 # Prints a step's name, runs it, prints how long it took.
 step() {
@@ -53,4 +55,8 @@ step cargo fmt --all -- --check
 step cargo clippy --workspace --all-targets -- -D warnings
 step cargo test --workspace --release
 step run_pytest
+# After pytest, which packed dist/: valgrind over 1000 life cycles of each FMU, then each fuzz
+# target for 10 s (fuzz/run.sh installs its pinned cargo-fuzz when missing).
+step bash tests/memcheck/run.sh 1000
+step bash fuzz/run.sh 10
 echo "== all tests passed in $SECONDS s"

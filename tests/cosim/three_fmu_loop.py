@@ -112,7 +112,11 @@ README_TABLE = "three-fmu-loop"
 
 
 def _deg(x):
-    return "0" if x == 0 else f"{x:.2g}°"
+    """An angle difference as the README writes it: 0, 0.23°, 1.5e-13°."""
+    if x == 0:
+        return "0"
+    mantissa, _, exponent = f"{x:.2g}".partition("e")
+    return f"{mantissa}e{int(exponent)}°" if exponent else f"{mantissa}°"
 
 
 def markdown_table(results, dist, step_size):

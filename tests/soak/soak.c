@@ -83,9 +83,9 @@ int main(int argc, char **argv) {
            "RSS at end | max RSS | phi range |\n",
            warm);
     printf("|---|---|---|---|---|---|---|---|---|\n");
-    printf("| %.0e | %.0f s | %.2f s | %.3g | %ld KiB | %ld KiB | %ld KiB | %ld KiB | "
+    printf("| %ld | %.0f s | %.2f s | %.3g | %ld KiB | %ld KiB | %ld KiB | %ld KiB | "
            "%.2f–%.2f° |\n",
-           (double)steps, (double)steps * H, secs, (double)steps / secs, rss_init, rss_warm,
+           steps, (double)steps * H, secs, (double)steps / secs, rss_init, rss_warm,
            rss_end, rss_max, phi_min, phi_max);
     if (rss_max - rss_warm > 1024) {
         fprintf(stderr, "RSS grew by %ld KiB after warm-up\n", rss_max - rss_warm);
