@@ -46,7 +46,7 @@ for t in "${targets[@]}"; do
     -rss_limit_mb=2048 -malloc_limit_mb=1024 -print_final_stats=1 \
     -artifact_prefix="artifacts/$t/" >"$log" 2>&1 || rc=$?
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
-  cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 | cut -d' ' -f2)
+  cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 | cut -d' ' -f2 || true)
   found=$(find "$work/$t" -type f | wc -l)
   echo "$t: ${runs:-?} executions in ${seconds} s, coverage ${cov:-?} edges, corpus $seeds seeds + $found new inputs, exit $rc"
   if ((rc != 0)); then

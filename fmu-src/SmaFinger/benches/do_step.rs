@@ -208,7 +208,10 @@ fn main() {
     report("fmi2DoStep alone, input held at 91.5 degC:", fmi, core);
     let (held_fmi, held_core) = (fmi, core);
     println!();
-    println!("{}", markdown_table(sweep_fmi, sweep_core, held_fmi, held_core));
+    println!(
+        "{}",
+        markdown_table(sweep_fmi, sweep_core, held_fmi, held_core)
+    );
 }
 
 /// The README's table, ready to paste.
