@@ -158,6 +158,8 @@ impl<M: Model> Driver<'_, M> {
                 });
             }
             3 => self.instantiate(inp),
+            // FreeInstance(NULL) is a legal no-op; a freed component is never passed again
+            4 if c.is_null() => unsafe { (api.free_instance)(c) },
             4 => self.free_slot(slot),
             5 => {
                 let (tol_def, tol) = (values::boolean(inp), values::real(inp));
