@@ -18,14 +18,24 @@ from pathlib import Path
 README = Path(__file__).resolve().parent.parent / "README.md"
 
 
-def replace(text, name, table):
-    """`text` with the lines between the markers of `name` replaced by `table`."""
-    pattern = re.compile(
+def _pattern(name):
+    return re.compile(
         rf"(<!-- table:{re.escape(name)}\b[^\n]*-->\n)(.*?)(<!-- /table:{re.escape(name)} -->)",
         re.S)
-    if not pattern.search(text):
+
+
+def section(text, name):
+    """The lines between the markers of `name` in `text`."""
+    m = _pattern(name).search(text)
+    if not m:
         raise KeyError(f"README has no <!-- table:{name} --> ... <!-- /table:{name} --> markers")
-    return pattern.sub(lambda m: m.group(1) + table.rstrip("\n") + "\n" + m.group(3), text, count=1)
+    return m.group(2)
+
+
+def replace(text, name, table):
+    """`text` with the lines between the markers of `name` replaced by `table`."""
+    section(text, name)  # raises without markers
+    return _pattern(name).sub(lambda m: m.group(1) + table.rstrip("\n") + "\n" + m.group(3), text, count=1)
 
 
 def write(name, table, readme=README):

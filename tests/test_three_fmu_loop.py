@@ -4,8 +4,8 @@ SmaPid -> SmaWireThermal (driver mode) -> SmaFinger (delay 0) -> SmaPid, from re
 (32 deg, 23 degC) to phi_ref = 10 deg, h = 1 ms, 20 s, default gains.
 
 What the loop must do (measured with fmpy_master, h = 1 ms): the finger reaches 10 deg and
-stays. It is within +-0.5 deg from 2.0 s on, crosses 10 deg at 3.1 s and ends at 9.966 deg
-(0.034 deg past the reference): once past it, only cooling below M_s could bring it back, so
+stays. It is within +-0.5 deg from 2.0 s on, crosses 10 deg at 3.1 s and ends at 9.934 deg
+(0.066 deg past the reference; the README table holds the latest run's value): once past it, only cooling below M_s could bring it back, so
 the hysteresis holds it there while the integrator slowly lowers T_cmd (74.17 -> 74.10 degC).
 Asserted: |phi(20 s) - 10| <= 0.3 deg (the closed-loop tolerance of sma-model §5),
 overshoot <= 0.1 deg, within +-0.5 deg by 3 s. Checked to fail when the physics is wrong: with
@@ -37,7 +37,8 @@ import pytest
 
 from cosim import bounds, system
 from cosim.closed_loop import overshoot, settling_time
-from cosim.three_fmu_loop import run
+from cosim.three_fmu_loop import README_TABLE, run
+from readme_table import README, section
 
 STOP = system.STOP_TIME
 STEP = system.STEP_SIZE
@@ -96,3 +97,17 @@ def test_libcosim_agrees_with_fmpy_within_its_clock_bound(results):
     diff = np.max(np.abs(results["libcosim"]["finger.phi"] - results["fmpy"]["finger.phi"]))
     assert 0 < bound < 1e-7, f"bound {bound:.3g} deg"
     assert diff <= bound, f"max |phi_libcosim - phi_fmpy| = {diff:.3g} deg > bound {bound:.3g} deg"
+
+
+@pytest.mark.parametrize("master", ["fmpy", "libcosim", "ecos"])
+def test_the_readme_table_holds_this_run(results, master):
+    # The README's runner table is written by three_fmu_loop.py --readme; a change to the models
+    # that moves the final angle must come with a fresh table.
+    rows = [line for line in section(README.read_text(encoding="utf-8"), README_TABLE).splitlines()
+            if line.startswith(f"| `{master}` |")]
+    assert len(rows) == 1, f"no row for {master} in the README table {README_TABLE!r}"
+    cell = rows[0].split("|")[3].strip()
+    measured = f"{results[master]['finger.phi'][-1]:.4f}°"
+    assert cell == measured, (
+        f"README says phi(20 s) = {cell} for {master}, this run gives {measured}: "
+        "run .venv/bin/python tests/cosim/three_fmu_loop.py --readme")
