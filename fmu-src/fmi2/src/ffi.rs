@@ -14,7 +14,7 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
 use crate::abi::*;
-use crate::instance::{Answer, Failure, Instance, Kind, StatusKind};
+use crate::instance::{Answer, Failure, Instance, Kind, StatusKind, Success};
 use crate::logging::{LogCategory, Logger, Status};
 use crate::model::Model;
 use crate::state::{Func, State, allowed_names};
@@ -103,10 +103,10 @@ fn illegal_call(func: Func, state: State) -> Failure {
 
 /// Runs `body` on the instance of `shell` (from [`shell`]), with every check and mapping of
 /// this module.
-fn call<M: Model>(
+fn call<M: Model, R: Into<Success>>(
     shell: Option<&Shell<M>>,
     func: Func,
-    body: impl FnOnce(&mut Instance<M>, &Logger) -> Answer,
+    body: impl FnOnce(&mut Instance<M>, &Logger) -> Answer<R>,
 ) -> fmi2Status {
     let Some(shell) = shell else {
         // NULL or not ours: there is no logger to tell.
@@ -127,10 +127,14 @@ fn call<M: Model>(
         if !func.allowed_in(inst.state) {
             return Err(illegal_call(func, inst.state));
         }
-        body(inst, log)
+        body(inst, log).map(Into::into)
     }));
     match outcome {
-        Ok(Ok(())) => fmi2OK,
+        Ok(Ok(Success::Ok)) => fmi2OK,
+        Ok(Ok(Success::Warning(why))) => {
+            log.warning(|| format!("{}: {why}", func.name()));
+            fmi2Warning
+        }
         Ok(Err(failure)) if failure.status == Status::Discard => {
             log.log_with(Status::Discard, LogCategory::StatusDiscard, || {
                 format!("{}: {}", func.name(), failure.message)
@@ -139,8 +143,9 @@ fn call<M: Model>(
         }
         Ok(Err(failure)) => {
             log.error(&format!("{}: {}", func.name(), failure.message));
-            // Spec 2.1.3: after fmi2Error the instance cannot continue (only the E column).
-            if inst.state != State::Fatal {
+            // Spec 2.1.3: after fmi2Error the instance cannot continue (only the E column),
+            // unless the call changed nothing and says so.
+            if inst.state != State::Fatal && !failure.keeps_state {
                 inst.state = State::Error;
             }
             fmi2Error
@@ -268,8 +273,15 @@ pub unsafe fn instantiate<M: Model>(
         logging_on != fmi2False,
     );
     let outcome = catch_unwind(AssertUnwindSafe(|| -> Result<Instance<M>, String> {
-        if name.is_none_or(|n| n.is_empty()) {
-            return Err("Missing instance name.".into());
+        match name {
+            None => return Err("Missing instance name: instanceName is NULL".into()),
+            Some(n) if n.to_string_lossy().trim().is_empty() => {
+                return Err(format!(
+                    "Missing instance name: instanceName is empty or only whitespace ({:?}); the standard requires a non-empty name",
+                    n.to_string_lossy()
+                ));
+            }
+            Some(_) => {}
         }
         if fmu_type != fmi2CoSimulation {
             return Err(format!(
@@ -343,6 +355,10 @@ pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
 // ---------------------------------------------------------------------------------------
 // Life cycle
 
+/// `fmi2SetDebugLogging`: `n = 0` switches every category, `n > 0` exactly the listed ones
+/// (the others keep their setting). An unknown name is answered `fmi2Warning` with a message;
+/// the known names of the same call take effect.
+///
 /// # Safety
 /// `c` is NULL or a live component of this FMU (returned by Instantiate, not yet freed); `categories` is NULL or points to `n` C strings (FMI 2.0 §2.1.5).
 pub unsafe fn set_debug_logging<M: Model>(
@@ -353,7 +369,8 @@ pub unsafe fn set_debug_logging<M: Model>(
 ) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
     let shell = unsafe { shell::<M>(c) };
-    call(shell, Func::SetDebugLogging, |_, log| {
+    let mut warned = false;
+    let status = call(shell, Func::SetDebugLogging, |_, log| {
         let on = logging_on != fmi2False;
         if n == 0 {
             log.set_all(on);
@@ -361,15 +378,24 @@ pub unsafe fn set_debug_logging<M: Model>(
         }
         // SAFETY: `n` pointers at `categories` per the contract.
         let names = unsafe { slice_in(categories, n, "categories[]") }?;
-        if names.iter().any(|p| p.is_null()) {
-            return Err(Failure::error("categories[] contains NULL"));
+        if let Some(i) = names.iter().position(|p| p.is_null()) {
+            return Err(Failure::error(format!("categories[{i}] is NULL")));
         }
         // SAFETY: each entry is a non-NULL NUL-terminated string (checked/contract).
         let names = names
             .iter()
             .map(|p| unsafe { CStr::from_ptr(*p) }.to_bytes());
-        log.set_categories(on, names).map_err(Failure::error)
-    })
+        if let Some(warning) = log.set_categories(on, names) {
+            log.warning_unfiltered(&format!("{}: {warning}", Func::SetDebugLogging.name()));
+            warned = true;
+        }
+        Ok(())
+    });
+    if warned && status == fmi2OK {
+        fmi2Warning
+    } else {
+        status
+    }
 }
 
 /// # Safety
@@ -613,7 +639,7 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate
 }
 
 /// # Safety
-/// `c` is NULL or a live component of this FMU (returned by Instantiate, not yet freed); `state` is only compared with handles this instance gave out.
+/// `c` is NULL or a live component of this FMU (returned by Instantiate, not yet freed); `state` is only decoded as a number, never dereferenced.
 pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
     let shell = unsafe { shell::<M>(c) };
@@ -680,8 +706,8 @@ pub unsafe fn serialize_fmu_state<M: Model>(
 }
 
 /// # Safety
-/// `c` is NULL or a live component of this FMU (returned by Instantiate, not yet freed); `bytes` is NULL or points to `size` readable bytes; `state` as in
-/// [`get_fmu_state`].
+/// `c` is NULL or a live component of this FMU (returned by Instantiate, not yet freed); `bytes` is NULL or points to `size` readable bytes; `state` is NULL or
+/// points to a writable `fmi2FMUstate`.
 pub unsafe fn deserialize_fmu_state<M: Model>(
     c: fmi2Component,
     bytes: *const fmi2Byte,
@@ -696,9 +722,8 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
         }
         // SAFETY: `size` readable bytes per the contract.
         let data = unsafe { slice_in(bytes.cast::<u8>(), size, "serializedState[]") }?;
-        // SAFETY: non-NULL and readable per the contract.
-        let existing = unsafe { state.read() };
-        let handle = inst.deserialize_fmu_state(data, existing)?;
+        // Always a new state: what `*state` held on entry is not read.
+        let handle = inst.deserialize_fmu_state(data)?;
         // SAFETY: non-NULL and writable per the contract.
         unsafe { write_out(state, handle, "FMUstate") }
     })
@@ -730,7 +755,7 @@ pub unsafe fn get_status<M: Model>(
 ) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
     let shell = unsafe { shell::<M>(c) };
-    call(shell, Func::GetStatus, |_, _| {
+    call(shell, Func::GetStatus, |_, _| -> Answer {
         if value.is_null() {
             return Err(Failure::error("value is NULL"));
         }
@@ -766,7 +791,7 @@ pub unsafe fn get_integer_status<M: Model>(
 ) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
     let shell = unsafe { shell::<M>(c) };
-    call(shell, Func::GetIntegerStatus, |_, _| {
+    call(shell, Func::GetIntegerStatus, |_, _| -> Answer {
         if value.is_null() {
             return Err(Failure::error("value is NULL"));
         }
@@ -802,7 +827,7 @@ pub unsafe fn get_string_status<M: Model>(
 ) -> fmi2Status {
     // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
     let shell = unsafe { shell::<M>(c) };
-    call(shell, Func::GetStringStatus, |_, _| {
+    call(shell, Func::GetStringStatus, |_, _| -> Answer {
         if value.is_null() {
             return Err(Failure::error("value is NULL"));
         }
@@ -860,10 +885,12 @@ pub unsafe fn cancel_step<M: Model>(c: fmi2Component) -> fmi2Status {
     })
 }
 
-/// Number of FMU states an instance holds (for tests of FreeInstance/FreeFMUstate).
+/// Number of FMU states an instance holds (for tests of FreeInstance/FreeFMUstate; feature
+/// `test-support` only).
 ///
 /// # Safety
 /// `c` is NULL or a live component of this FMU (returned by Instantiate, not yet freed).
+#[cfg(feature = "test-support")]
 pub unsafe fn outstanding_fmu_states<M: Model>(c: fmi2Component) -> Option<usize> {
     // SAFETY: this function has the same contract as the callee.
     let shell = unsafe { shell::<M>(c) }?;

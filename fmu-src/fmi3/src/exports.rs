@@ -8,6 +8,9 @@
 /// flag that says so; Get/Set of types the model has no variables of accept only an empty
 /// list.
 ///
+/// Each exported function carries its own `#[allow(unsafe_code)]`, as in `fmi2::export_fmu!`,
+/// so the workspace's `unsafe_code = "deny"` still holds for the rest of the FMU crate.
+///
 /// The declaration is checked at compile time, with the FMI 2.0 layer's rules
 /// (`fmi2::check::assert_model`) and the FMI 3.0 additions (`fmi3::decl3::assert_declaration`).
 #[macro_export]
@@ -33,7 +36,7 @@ macro_rules! export_fmu3 {
 
         /// FMI 3.0 §2.2.5.
         #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
+        #[allow(non_snake_case, unsafe_code)]
         pub extern "C" fn fmi3GetVersion() -> *const ::std::ffi::c_char {
             $crate::ffi::get_version()
         }
@@ -43,7 +46,7 @@ macro_rules! export_fmu3 {
         /// # Safety
         /// Arguments as the FMI 3.0 standard defines them.
         #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
+        #[allow(non_snake_case, unsafe_code)]
         pub unsafe extern "C" fn fmi3SetDebugLogging(
             instance: fmi3Instance,
             logging_on: fmi3Boolean,
@@ -56,7 +59,7 @@ macro_rules! export_fmu3 {
 
         /// FMI 3.0 §2.3.1; this FMU is Co-Simulation only, so NULL.
         #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
+        #[allow(non_snake_case, unsafe_code)]
         pub extern "C" fn fmi3InstantiateModelExchange(
             _instance_name: fmi3String,
             _token: fmi3String,
@@ -74,7 +77,7 @@ macro_rules! export_fmu3 {
         /// # Safety
         /// Arguments as the FMI 3.0 standard defines them.
         #[unsafe(no_mangle)]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
+        #[allow(non_snake_case, unsafe_code, clippy::too_many_arguments)]
         pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
             instance_name: fmi3String,
             token: fmi3String,
@@ -101,7 +104,7 @@ macro_rules! export_fmu3 {
 
         /// FMI 3.0 §2.3.1; this FMU is Co-Simulation only, so NULL.
         #[unsafe(no_mangle)]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
+        #[allow(non_snake_case, unsafe_code, clippy::too_many_arguments)]
         pub extern "C" fn fmi3InstantiateScheduledExecution(
             _instance_name: fmi3String,
             _token: fmi3String,
@@ -122,7 +125,7 @@ macro_rules! export_fmu3 {
         /// # Safety
         /// Arguments as the FMI 3.0 standard defines them.
         #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
+        #[allow(non_snake_case, unsafe_code)]
         pub unsafe extern "C" fn fmi3FreeInstance(instance: fmi3Instance) {
             // SAFETY: the master upholds the FMI 3.0 contract this function forwards.
             unsafe { $crate::ffi::free_instance::<$model>(instance) }
@@ -133,7 +136,7 @@ macro_rules! export_fmu3 {
         /// # Safety
         /// Arguments as the FMI 3.0 standard defines them.
         #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
+        #[allow(non_snake_case, unsafe_code)]
         pub unsafe extern "C" fn fmi3EnterInitializationMode(
             instance: fmi3Instance,
             tolerance_defined: fmi3Boolean,
@@ -191,7 +194,7 @@ macro_rules! export_fmu3 {
         /// # Safety
         /// Arguments as the FMI 3.0 standard defines them.
         #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
+        #[allow(non_snake_case, unsafe_code)]
         pub unsafe extern "C" fn fmi3GetBinary(
             instance: fmi3Instance,
             vr: *const fmi3ValueReference,
@@ -213,7 +216,7 @@ macro_rules! export_fmu3 {
         /// # Safety
         /// Arguments as the FMI 3.0 standard defines them.
         #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
+        #[allow(non_snake_case, unsafe_code)]
         pub unsafe extern "C" fn fmi3SetBinary(
             instance: fmi3Instance,
             vr: *const fmi3ValueReference,
@@ -235,7 +238,7 @@ macro_rules! export_fmu3 {
         /// # Safety
         /// Arguments as the FMI 3.0 standard defines them.
         #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
+        #[allow(non_snake_case, unsafe_code)]
         pub unsafe extern "C" fn fmi3GetClock(
             instance: fmi3Instance,
             vr: *const fmi3ValueReference,
@@ -255,7 +258,7 @@ macro_rules! export_fmu3 {
         /// # Safety
         /// Arguments as the FMI 3.0 standard defines them.
         #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
+        #[allow(non_snake_case, unsafe_code)]
         pub unsafe extern "C" fn fmi3SetClock(
             instance: fmi3Instance,
             vr: *const fmi3ValueReference,
@@ -275,7 +278,7 @@ macro_rules! export_fmu3 {
         /// # Safety
         /// Arguments as the FMI 3.0 standard defines them.
         #[unsafe(no_mangle)]
-        #[allow(non_snake_case, clippy::too_many_arguments)]
+        #[allow(non_snake_case, unsafe_code, clippy::too_many_arguments)]
         pub unsafe extern "C" fn fmi3DoStep(
             instance: fmi3Instance,
             current_communication_point: fmi3Float64,
@@ -397,7 +400,7 @@ macro_rules! export_fmu3 {
         /// # Safety
         /// Arguments as the FMI 3.0 standard defines them.
         #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
+        #[allow(non_snake_case, unsafe_code)]
         pub unsafe extern "C" fn $name(instance: fmi3Instance) -> fmi3Status {
             // SAFETY: the master upholds the FMI 3.0 contract this function forwards.
             unsafe { $crate::ffi::$fn::<$model>(instance) }
@@ -410,7 +413,7 @@ macro_rules! export_fmu3 {
         /// # Safety
         /// Arguments as the FMI 3.0 standard defines them.
         #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
+        #[allow(non_snake_case, unsafe_code)]
         pub unsafe extern "C" fn $name(
             instance: fmi3Instance,
             vr: *const fmi3ValueReference,
@@ -429,7 +432,7 @@ macro_rules! export_fmu3 {
         /// # Safety
         /// Arguments as the FMI 3.0 standard defines them.
         #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
+        #[allow(non_snake_case, unsafe_code)]
         pub unsafe extern "C" fn $name(
             instance: fmi3Instance,
             vr: *const fmi3ValueReference,
@@ -453,7 +456,7 @@ macro_rules! export_fmu3 {
         /// # Safety
         /// Arguments as the FMI 3.0 standard defines them; none but `instance` is read.
         #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
+        #[allow(non_snake_case, unsafe_code)]
         pub unsafe extern "C" fn $name(instance: fmi3Instance, $($arg: $ty),*) -> fmi3Status {
             // SAFETY: the master upholds the FMI 3.0 contract this function forwards.
             unsafe { $crate::ffi::unsupported::<$model>(instance, stringify!($name), $why) }

@@ -12,7 +12,7 @@ use std::ffi::{CStr, c_char};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
-use fmi2::instance::{Answer, Failure, Instance};
+use fmi2::instance::{Answer, Failure, Instance, StatusKind, Success};
 use fmi2::logging::{LogCategory, Status};
 use fmi2::model::Model;
 
@@ -105,11 +105,11 @@ fn panic_text(payload: &(dyn Any + Send)) -> &str {
 
 /// Runs `body` on the instance of `shell` (from [`shell`]) with every check and mapping of
 /// this module.
-fn call<M: Model>(
+fn call<M: Model, R: Into<Success>>(
     shell: Option<&Shell<M>>,
     func: &'static str,
     allowed: Allowed,
-    body: impl FnOnce(&mut Inner<M>, &Shell<M>) -> Answer,
+    body: impl FnOnce(&mut Inner<M>, &Shell<M>) -> Answer<R>,
 ) -> fmi3Status {
     let Some(shell) = shell else {
         // NULL or not ours: there is no logger to tell.
@@ -132,10 +132,18 @@ fn call<M: Model>(
                 allowed.names().join(", ")
             )));
         }
-        body(inner, shell)
+        body(inner, shell).map(Into::into)
     }));
     match outcome {
-        Ok(Ok(())) => fmi3OK,
+        Ok(Ok(Success::Ok)) => fmi3OK,
+        Ok(Ok(Success::Warning(why))) => {
+            shell
+                .log
+                .log_with(Status::Warning, LogCategory::StatusWarning, || {
+                    format!("{func}: {why}")
+                });
+            fmi3Warning
+        }
         Ok(Err(failure)) if failure.status == Status::Discard => {
             shell
                 .log
@@ -146,7 +154,8 @@ fn call<M: Model>(
         }
         Ok(Err(failure)) => {
             shell.log.error(&format!("{func}: {}", failure.message));
-            if inner.state != State::Fatal {
+            // Unless the call changed nothing and says so (the core's `keeps_state`).
+            if inner.state != State::Fatal && !failure.keeps_state {
                 inner.state = State::Error;
             }
             fmi3Error
@@ -707,8 +716,9 @@ pub unsafe fn no_variables<M: Model>(
 // ---------------------------------------------------------------------------------------
 // Stepping
 
-/// `fmi3DoStep`: never returns early, never asks for event handling or termination;
-/// `lastSuccessfulTime` is the end of the step, or its start if the step failed.
+/// `fmi3DoStep`: never returns early, never asks for event handling; `lastSuccessfulTime` is
+/// the end of the step, the time the model reached if it answered Discard, or the start if
+/// the step failed; `terminateSimulation` is true when the model asked to end there.
 ///
 /// # Safety
 /// `c` as for every function here; the four out-arguments are NULL or writable.
@@ -738,12 +748,17 @@ pub unsafe fn do_step<M: Model>(
         if last_successful_time.is_null() {
             return Err(Failure::error("lastSuccessfulTime is NULL"));
         }
+        // A Discard (the model stopped short) leaves the core at the time it reached, which
+        // becomes lastSuccessfulTime; terminateSimulation is the core's fmi2Terminated.
+        // (Phase 2: the FMI 3.0 state after a Discard, see docs/architecture.md.)
         let result = inner.inst.do_step(tc, h);
+        let terminate =
+            result.is_err() && inner.inst.boolean_status(StatusKind::Terminated) == Ok(true);
         // SAFETY: non-NULL (checked above) and writable per the contract; a bool written
         // as `false` is the C `bool` 0.
         unsafe {
             event_handling_needed.write(false);
-            terminate_simulation.write(false);
+            terminate_simulation.write(terminate);
             early_return.write(false);
             last_successful_time.write(inner.inst.time());
         }
@@ -767,7 +782,7 @@ pub unsafe fn unsupported<M: Model>(
     // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
     let shell = unsafe { shell::<M>(c) };
     call(shell, func, Allowed::UNSUPPORTED, |_, _| {
-        Err(Failure::error(format!("not supported by this FMU ({why})")))
+        Err::<(), _>(Failure::error(format!("not supported by this FMU ({why})")))
     })
 }
 

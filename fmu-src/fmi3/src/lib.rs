@@ -16,6 +16,8 @@
 //! through its `fmi3Instance`, one call at a time per instance (a concurrent second call is
 //! refused with fmi3Error), panics answered with fmi3Fatal, never an abort.
 
+#![deny(clippy::undocumented_unsafe_blocks)]
+
 pub mod abi;
 pub mod capabilities;
 pub mod decl3;

@@ -8,6 +8,8 @@
 //! is the median of 15 passes, the paths alternating within each pass so drift hits all
 //! alike. Prints the README table.
 
+#![allow(unsafe_code)]
+
 use std::ffi::{CString, c_char, c_int, c_uint, c_void};
 use std::hint::black_box;
 use std::path::PathBuf;
