@@ -8,8 +8,8 @@
 //! except that `logStatusError` and `logStatusFatal` start on even with `loggingOn = false`
 //! (errors are not debug output); fmi2SetDebugLogging with categories switches exactly the
 //! listed ones and leaves the others as they were (`logAll` stands for all of them), and
-//! without categories switches all, the error categories too (as the Reference FMUs do). Nothing is formatted unless it will
-//! be sent, so logging costs nothing on the happy path.
+//! without categories switches all, the error categories too (as the Reference FMUs do).
+//! Nothing is formatted unless it will be sent, so logging costs nothing on the happy path.
 
 use std::ffi::{CStr, CString, c_void};
 use std::sync::atomic::{AtomicU64, Ordering};
