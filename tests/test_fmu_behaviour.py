@@ -98,14 +98,32 @@ def test_fixed_parameter_cannot_change_after_initialization(path, profile):
 
 
 def test_tunable_parameter_changes_mid_run(path, profile):
-    s = fresh(path, profile, "tunable")
+    """A tunable set mid-run is read back AND changes the response: two instances driven
+    alike give identical outputs until one of them gets the new value, and part after."""
+    changed = fresh(path, profile, "tunable")
+    reference = fresh(path, profile, "tunable_ref")
+    # The finger's delay is 0.4 s and it settles within ~0.3 s after: change zeta as it
+    # starts to move, and compare the whole response after the change.
+    h, n, switch = 0.01, 100, 40
+    first = profile.outputs[0]
     try:
-        s.fmu.doStep(0.0, 1e-3)
-        s.set_real(**{profile.tunable: profile.tunable_value})
-        s.fmu.doStep(1e-3, 1e-3)
-        assert s.get_real(profile.tunable)[0] == profile.tunable_value
+        for s in (changed, reference):
+            s.set_real(**{profile.input: profile.drive})
+        gaps = []
+        for k in range(n):
+            if k == switch:
+                changed.set_real(**{profile.tunable: profile.tunable_value})
+            for s in (changed, reference):
+                s.fmu.doStep(k * h, h)
+            a, b = changed.get_real(first)[0], reference.get_real(first)[0]
+            gaps.append(abs(a - b) / max(1.0, abs(b)))
+        assert changed.get_real(profile.tunable)[0] == profile.tunable_value
+        assert reference.get_real(profile.tunable)[0] != profile.tunable_value
+        assert max(gaps[:switch]) == 0.0, "identical until the change"
+        assert max(gaps[switch:]) > 1e-6, f"{first}: the new {profile.tunable} had no effect"
     finally:
-        s.close()
+        changed.close()
+        reference.close()
 
 
 def test_unknown_value_reference_is_an_error(path, profile):
