@@ -1,5 +1,6 @@
-"""The paper's closed loop (Figs. 8-11) through fmpy: SmaPid drives SmaFinger with the 0.4 s
-input delay, from 32 deg, with the default (tuned) gains."""
+"""The paper's closed loop (Figs. 8-11) through fmpy: SmaPid with strategy `paper` drives
+SmaFinger with the 0.4 s input delay, from 32 deg, with the default (tuned) gains, on the
+Jacobi master the figures were measured with."""
 
 import numpy as np
 import pytest
@@ -11,7 +12,7 @@ STOP = 20.0
 
 @pytest.fixture(scope="module")
 def responses(dist):
-    return {ref: closed_loop(str(dist), ref, STOP, 1e-3) for ref in (5.0, 10.0, 15.0, 20.0)}
+    return {ref: closed_loop(str(dist), ref, STOP, 1e-3, strategy="paper") for ref in (5.0, 10.0, 15.0, 20.0)}
 
 
 @pytest.mark.parametrize("ref", [5.0, 10.0, 15.0])
@@ -38,7 +39,7 @@ def test_twenty_degrees_fails_as_in_the_paper(responses):
 
 
 def test_communication_step_does_not_change_the_response(dist):
-    fine = closed_loop(str(dist), 10.0, STOP, 1e-3)
-    coarse = closed_loop(str(dist), 10.0, STOP, 1e-2)
+    fine = closed_loop(str(dist), 10.0, STOP, 1e-3, strategy="paper")
+    coarse = closed_loop(str(dist), 10.0, STOP, 1e-2, strategy="paper")
     on_coarse_grid = np.interp(coarse["time"], fine["time"], fine["finger.phi"])
     assert np.max(np.abs(on_coarse_grid - coarse["finger.phi"])) <= 0.1

@@ -1,7 +1,13 @@
-"""The paper's closed loop (Fig. 7): SmaPid drives SmaFinger's wire temperature.
+"""The finger's closed loop: SmaPid drives SmaFinger's wire temperature, with either strategy.
 
-Run as a script to reproduce Figs. 8-11: step responses from 32 deg to 5, 10, 15 and 20 deg,
-written as CSV and PNG, with a table of final angle and settling time.
+- `paper` (strategy 0): the paper's Fig. 7, LMI PID + open-loop feed-forward (Figs. 8-11).
+- `tracking` (strategy 1, the default): the hysteresis-aware inverse on an internal finger,
+  a Smith predictor and scheduled feedback (docs/model.md).
+
+Run as a script for the demo: both strategies on the five steps from 32 deg (5, 10, 15, 20,
+25 deg) and on the staircase 20, 8, 25, 12, 28, 5 deg (8 s each), Gauss-Seidel (the PID reads
+phi and steps, the finger reads T_cmd and steps), 1 ms; CSVs and closed_loop.png go to --out,
+and the markdown table the README shows is printed.
 """
 
 import argparse
@@ -12,29 +18,48 @@ import numpy as np
 
 if __package__ in (None, ""):
     sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-    from cosim.fmpy_master import Component, Connection, simulate
+    from cosim.fmpy_master import Component, Connection, simulate, simulate_gauss_seidel
 else:
-    from .fmpy_master import Component, Connection, simulate
+    from .fmpy_master import Component, Connection, simulate, simulate_gauss_seidel
 
 REFERENCES_DEG = (5.0, 10.0, 15.0, 20.0)
+STEPS_DEG = (5.0, 10.0, 15.0, 20.0, 25.0)
+STAIRCASE_DEG = (20.0, 8.0, 25.0, 12.0, 28.0, 5.0)
+STAIR_SECONDS = 8.0
 START_ANGLE_DEG = 32.0
 # The closed loop starts at rest with the wire at ambient temperature.
 AMBIENT_DEGC = 23.0
 SETTLING_BAND_DEG = 0.5
+STRATEGIES = {"paper": 0, "tracking": 1}
+# Both FMUs start alike: the tracking strategy's internal finger takes the same names.
+START = {"phi0": START_ANGLE_DEG, "T_phi0": AMBIENT_DEGC, "T_wire0": AMBIENT_DEGC}
+# Table II kinetics (the plant-mismatch case: the controller keeps the calibrated set).
+TABLE2_KINETICS = {"A_s": 66.0, "A_f": 83.0, "M_s": 49.0, "M_f": 33.0}
 
 RECORD = [
     ("finger", "phi"),
     ("finger", "xi"),
     ("finger", "T_wire_delayed"),
     ("pid", "T_cmd"),
+    ("pid", "phi_ref"),
 ]
 
 
-def closed_loop(dist, phi_ref, stop_time=20.0, step_size=1e-3, pid_start=None, finger_start=None):
-    """Simulates one step response; returns the recorded structured array."""
-    finger_values = {"phi0": START_ANGLE_DEG, "T_phi0": AMBIENT_DEGC, "T_wire0": AMBIENT_DEGC}
+def closed_loop(dist, phi_ref, stop_time=20.0, step_size=1e-3, pid_start=None, finger_start=None,
+                strategy=None, gauss_seidel=False, reference=None):
+    """Simulates one run; returns the recorded structured array.
+
+    `phi_ref` is the reference's start value; `reference(t)`, if given, is the reference set
+    at every communication point. `strategy` None keeps SmaPid's default (tracking). The
+    Jacobi master is the one the paper's figures were measured with; `gauss_seidel` runs the
+    PID first and hands its new command to the finger in the same step.
+    """
+    finger_values = dict(START)
     finger_values.update(finger_start or {})
-    pid_values = {"phi_ref": phi_ref}
+    pid_values = dict(START)
+    pid_values["phi_ref"] = phi_ref
+    if strategy is not None:
+        pid_values["strategy"] = STRATEGIES.get(strategy, strategy)
     pid_values.update(pid_start or {})
     components = [
         Component("pid", os.path.join(dist, "SmaPid.fmu"), pid_values),
@@ -44,16 +69,44 @@ def closed_loop(dist, phi_ref, stop_time=20.0, step_size=1e-3, pid_start=None, f
         Connection("pid", "T_cmd", "finger", "T_wire"),
         Connection("finger", "phi", "pid", "phi"),
     ]
+    if gauss_seidel:
+        inputs = None if reference is None else (lambda t: [("pid", "phi_ref", reference(t))])
+        return simulate_gauss_seidel(components, connections, stop_time, step_size, RECORD,
+                                     inputs=inputs)
+    if reference is not None:
+        raise ValueError("a time-varying reference needs gauss_seidel=True")
     return simulate(components, connections, stop_time, step_size, RECORD)
 
 
-def settling_time(result, phi_ref, band=SETTLING_BAND_DEG):
-    """Time from which the angle stays within `band` of the reference; None if it never does."""
+def staircase(t):
+    """The staircase reference at time t, deg."""
+    return STAIRCASE_DEG[min(int(t / STAIR_SECONDS + 1e-9), len(STAIRCASE_DEG) - 1)]
+
+
+def tracking_loop(dist, phi_ref, stop_time=20.0, step_size=1e-3, strategy="tracking", **kw):
+    """The issue-9 setting: Gauss-Seidel, 1 ms, start at rest at 32 deg, finger delay 0.4 s."""
+    return closed_loop(dist, phi_ref, stop_time, step_size, strategy=strategy, gauss_seidel=True, **kw)
+
+
+def staircase_run(dist, strategy="tracking", step_size=1e-3, **kw):
+    stop = STAIR_SECONDS * len(STAIRCASE_DEG)
+    return tracking_loop(dist, STAIRCASE_DEG[0], stop, step_size, strategy, reference=staircase, **kw)
+
+
+def window(result, start, end):
+    """The rows with start <= t <= end."""
+    t = result["time"]
+    return result[(t >= start - 1e-9) & (t <= end + 1e-9)]
+
+
+def settling_time(result, phi_ref, band=SETTLING_BAND_DEG, start=0.0):
+    """Time after `start` from which the angle stays within `band` of the reference; None if
+    it is outside at the end."""
     outside = np.abs(result["finger.phi"] - phi_ref) > band
     if outside[-1]:
         return None
     last_outside = np.nonzero(outside)[0]
-    return 0.0 if last_outside.size == 0 else float(result["time"][last_outside[-1] + 1])
+    return 0.0 if last_outside.size == 0 else float(result["time"][last_outside[-1] + 1] - start)
 
 
 def overshoot(result, phi_ref):
@@ -65,67 +118,121 @@ def overshoot(result, phi_ref):
     return max(0.0, float(phi.max() - phi_ref))
 
 
+def staircase_levels(result):
+    """Per level: (level, settling time after its step within ±0.5°, end error, overshoot)."""
+    rows = []
+    for i, level in enumerate(STAIRCASE_DEG):
+        seg = window(result, i * STAIR_SECONDS, (i + 1) * STAIR_SECONDS)
+        ts = settling_time(seg, level, start=i * STAIR_SECONDS)
+        rows.append((level, ts, float(seg["finger.phi"][-1] - level), overshoot(seg, level)))
+    return rows
+
+
 def write_csv(path, result):
     header = ",".join(result.dtype.names)
     np.savetxt(path, result.view((float, len(result.dtype.names))), delimiter=",",
                header=header, comments="", fmt="%.9g")
 
 
-def plot(path, results):
+def plot(path, steps, stairs):
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, (ax_phi, ax_t) = plt.subplots(2, 1, figsize=(8, 7), sharex=True)
-    for phi_ref, result in results.items():
-        line, = ax_phi.plot(result["time"], result["finger.phi"], label=f"ref {phi_ref:g}°")
-        ax_phi.axhline(phi_ref, color=line.get_color(), linestyle=":", linewidth=0.8)
-        ax_t.plot(result["time"], result["pid.T_cmd"], color=line.get_color(), label=f"T_cmd, ref {phi_ref:g}°")
-        ax_t.plot(result["time"], result["finger.T_wire_delayed"], color=line.get_color(),
-                  linestyle="--", linewidth=0.8)
-    ax_phi.set_ylabel("angle below horizontal φ (deg)")
-    ax_phi.invert_yaxis()
-    ax_phi.legend(loc="center right")
-    ax_phi.set_title("SmaPid + SmaFinger, 0.4 s input delay (paper Figs. 8-11)")
-    ax_t.set_ylabel("wire temperature (°C)\nsolid: command, dashed: delayed")
-    ax_t.set_xlabel("time (s)")
+    fig, axes = plt.subplots(2, 2, figsize=(13, 8), sharex="col")
+    for col, name in enumerate(STRATEGIES):
+        ax = axes[0][col]
+        for phi_ref, result in steps[name].items():
+            line, = ax.plot(result["time"], result["finger.phi"], label=f"ref {phi_ref:g}°")
+            ax.axhline(phi_ref, color=line.get_color(), linestyle=":", linewidth=0.8)
+        ax.set_title(f"strategy {name}: steps from 32°")
+        ax.set_ylabel("φ below horizontal (deg)")
+        ax.invert_yaxis()
+        ax.legend(loc="center right", fontsize=8)
+    ax = axes[1][0]
+    for name, result in stairs.items():
+        ax.plot(result["time"], result["finger.phi"], label=name)
+    ax.plot(stairs["tracking"]["time"], stairs["tracking"]["pid.phi_ref"], "k:", linewidth=0.8, label="reference")
+    ax.set_title("staircase 20, 8, 25, 12, 28, 5°")
+    ax.set_ylabel("φ below horizontal (deg)")
+    ax.set_xlabel("time (s)")
+    ax.invert_yaxis()
+    ax.legend(fontsize=8)
+    ax = axes[1][1]
+    for name, result in stairs.items():
+        ax.plot(result["time"], result["pid.T_cmd"], label=f"{name}: T_cmd")
+    ax.set_title("staircase: wire temperature command")
+    ax.set_ylabel("°C")
+    ax.set_xlabel("time (s)")
+    ax.legend(fontsize=8)
+    fig.suptitle("SmaPid + SmaFinger through fmpy (Gauss-Seidel, 1 ms, finger delay 0.4 s)")
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    fig.savefig(path, dpi=110)
     plt.close(fig)
 
 
-def run_all(dist, out_dir, stop_time=20.0, step_size=1e-3):
+def run_all(dist, out_dir, step_size=1e-3):
+    """Both strategies: the five steps (20 s) and the staircase. Returns (steps, stairs)."""
     os.makedirs(out_dir, exist_ok=True)
-    results = {}
-    for phi_ref in REFERENCES_DEG:
-        result = closed_loop(dist, phi_ref, stop_time, step_size)
-        write_csv(os.path.join(out_dir, f"closed_loop_{phi_ref:g}deg.csv"), result)
-        results[phi_ref] = result
-    plot(os.path.join(out_dir, "closed_loop.png"), results)
-    return results
+    steps, stairs = {}, {}
+    for name in STRATEGIES:
+        steps[name] = {}
+        for phi_ref in STEPS_DEG:
+            result = tracking_loop(dist, phi_ref, 20.0, step_size, name)
+            write_csv(os.path.join(out_dir, f"{name}_step_{phi_ref:g}deg.csv"), result)
+            steps[name][phi_ref] = result
+        stairs[name] = staircase_run(dist, name, step_size)
+        write_csv(os.path.join(out_dir, f"{name}_staircase.csv"), stairs[name])
+    plot(os.path.join(out_dir, "closed_loop.png"), steps, stairs)
+    return steps, stairs
 
 
-def table(results):
-    lines = ["reference  final angle  settling (±0.5°)  overshoot",
-             "    (deg)        (deg)               (s)      (deg)"]
-    for phi_ref, result in results.items():
-        ts = settling_time(result, phi_ref)
-        settled = f"{ts:17.2f}" if ts is not None else "      not settled"
-        lines.append(f"{phi_ref:9g}  {result['finger.phi'][-1]:11.3f}  {settled}  {overshoot(result, phi_ref):9.3f}")
+def _cell_step(result, phi_ref):
+    ts = settling_time(result, phi_ref)
+    end = result["finger.phi"][-1]
+    if ts is None:
+        return f"{end:.3f}° (fails)"
+    return f"{end:.3f}° ({ts:.2f} s, {overshoot(result, phi_ref):.2f})"
+
+
+def _cell_level(row):
+    level, ts, err, over = row
+    if ts is None:
+        return f"{level + err:.2f}° (fails)"
+    return f"{level + err:.3f}° ({ts:.2f} s, {over:.2f})"
+
+
+def markdown_table(steps, stairs):
+    """The README table: φ at the end (time from the step after which |φ − ref| ≤ 0.5°,
+    overshoot in degrees) per strategy."""
+    head = "| strategy | " + " | ".join(f"step to {r:g}°" for r in STEPS_DEG) + " |"
+    lines = [head, "|---" * (len(STEPS_DEG) + 1) + "|"]
+    for name in STRATEGIES:
+        cells = [_cell_step(steps[name][r], r) for r in STEPS_DEG]
+        lines.append(f"| {name} | " + " | ".join(cells) + " |")
+    lines.append("")
+    head = "| strategy | " + " | ".join(f"{r:g}°" for r in STAIRCASE_DEG) + " |"
+    lines += [head, "|---" * (len(STAIRCASE_DEG) + 1) + "|"]
+    for name in STRATEGIES:
+        cells = [_cell_level(row) for row in staircase_levels(stairs[name])]
+        lines.append(f"| {name} (staircase) | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__)
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--dist", default="dist", help="folder with SmaPid.fmu and SmaFinger.fmu")
     parser.add_argument("--out", default=os.path.join("out", "closed_loop"), help="folder for CSV and PNG")
-    parser.add_argument("--stop-time", type=float, default=20.0)
     parser.add_argument("--step", type=float, default=1e-3, help="communication step, s")
     args = parser.parse_args()
-    results = run_all(args.dist, args.out, args.stop_time, args.step)
-    print(table(results))
-    print(f"wrote {args.out}/closed_loop.png and one CSV per reference")
+    steps, stairs = run_all(args.dist, args.out, args.step)
+    print("Closed loop SmaPid + SmaFinger (fmpy, Gauss-Seidel, h = 1 ms, start at rest at 32° with")
+    print("the wire at 23 °C, finger delay 0.4 s). Each cell: φ at the end of the step (20 s; staircase:")
+    print("8 s per level) and, in brackets, the time after the step from which |φ − ref| ≤ 0.5° and the")
+    print("overshoot past the reference, deg.\n")
+    print(markdown_table(steps, stairs))
+    print(f"\nwrote {args.out}/closed_loop.png and one CSV per run")
 
 
 if __name__ == "__main__":

@@ -1,8 +1,10 @@
 """A small fixed-step co-simulation master built on fmpy's FMI 2.0 CS API.
 
-Every component steps from t to t + h with the inputs it was given at t (Jacobi scheme):
-outputs are read, routed along the connections, then all components step. This is what
-OSP libcosim's fixed-step algorithm and ecos do, so the three masters can be compared.
+`simulate`: every component steps from t to t + h with the inputs it was given at t (Jacobi
+scheme): outputs are read, routed along the connections, then all components step. This is
+what OSP libcosim's fixed-step algorithm and ecos do, so the three masters can be compared.
+`simulate_gauss_seidel`: the components step in turn, each after reading the outputs the
+ones before it just produced (the tracking closed loop, issue #9).
 """
 
 from dataclasses import dataclass, field
@@ -112,6 +114,42 @@ def simulate(components, connections, stop_time, step_size, record, logging=Fals
             t = k * step_size
             _route(live, connections)
             for lc in live.values():
+                lc.slave.doStep(currentCommunicationPoint=t, communicationStepSize=step_size)
+            rows.append(_sample(live, record, (k + 1) * step_size))
+        dtype = [("time", float)] + [(f"{c}.{v}", float) for c, v in record]
+        return np.array(rows, dtype=dtype)
+    finally:
+        for lc in live.values():
+            lc.close()
+
+
+def simulate_gauss_seidel(components, connections, stop_time, step_size, record, logging=False,
+                          inputs=None):
+    """Like `simulate`, but Gauss-Seidel: the components step one after the other in the
+    order given, each reading its inputs just before its own step, so a value computed in this
+    step reaches the next component in the same step (the PID reads phi and steps, then the
+    finger reads the new T_cmd and steps). `inputs(t)`, if given, returns (component,
+    variable, value) triples set before the step from t (a time-varying reference)."""
+    live = {c.name: _Live(c, logging) for c in components}
+    try:
+        for lc in live.values():
+            lc.slave.setupExperiment(startTime=0.0, stopTime=stop_time)
+            lc.apply_start_values()
+            lc.slave.enterInitializationMode()
+        for lc in live.values():
+            lc.apply_start_values()
+        for _ in live:
+            _route(live, connections)
+        for lc in live.values():
+            lc.slave.exitInitializationMode()
+        n_steps = int(round(stop_time / step_size))
+        rows = [_sample(live, record, 0.0)]
+        for k in range(n_steps):
+            t = k * step_size
+            for name, var, value in (inputs(t) if inputs else ()):
+                live[name].set(var, value)
+            for lc in live.values():
+                _route(live, [c for c in connections if c.dst == lc.name])
                 lc.slave.doStep(currentCommunicationPoint=t, communicationStepSize=step_size)
             rows.append(_sample(live, record, (k + 1) * step_size))
         dtype = [("time", float)] + [(f"{c}.{v}", float) for c, v in record]

@@ -4,5 +4,6 @@
 
 pub mod finger;
 pub mod pid;
+pub mod pid_model;
 pub mod thermal;
 pub mod units;

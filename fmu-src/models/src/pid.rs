@@ -1,17 +1,23 @@
-//! SmaPid: the paper's LMI-tuned PID with the feed-forward pre-compensator (Fig. 7).
+//! SmaPid: the finger's controller, with two strategies (`strategy`).
 //!
-//! T_cmd = T_ff(phi_ref) + Kp·e + Ki·∫e + D, with e = phi − phi_ref in rad (positive when
-//! the finger hangs too low, so heating lifts it), clamped to [T_min, T_max]. The default
-//! gains are the tuner's (`sma_control::tuned_gains`). The feed-forward is the inverse of the
-//! open-loop map of the calibrated finger at the Table I heating points.
+//! - 0 = `paper`: the paper's LMI-tuned PID with the feed-forward pre-compensator (Fig. 7).
+//!   T_cmd = T_ff(phi_ref) + Kp·e + Ki·∫e + D, with e = phi − phi_ref in rad (positive when
+//!   the finger hangs too low, so heating lifts it), clamped to [T_min, T_max]. The default
+//!   gains are the tuner's (`sma_control::tuned_gains`). The feed-forward is the inverse of
+//!   the open-loop map of the calibrated finger at the Table I heating points.
+//! - 1 = `tracking` (the default): the hysteresis-aware inverse on an internal copy of the
+//!   finger, a Smith predictor for the delay and feedback scheduled over the Table I
+//!   linearisations (`sma_control::tracking`, docs/model.md). The internal finger takes the
+//!   SmaFinger parameters under the same names and defaults (`pid_model.rs`).
 
 use fmi2::decl::{DefaultExperiment, ModelDecl};
 use fmi2::snapshot::{Reader, Writer};
 use fmi2::{Model, Variables};
 use sma_control::pid::{PidInputs, PidState};
-use sma_control::{FeedForward, Pid, PidParams, tuned_gains};
+use sma_control::{FeedForward, Pid, PidParams, Tracking, tuned_gains};
 use sma_physics::{Params, statics, table1};
 
+use crate::pid_model;
 use crate::units;
 
 fmi2::variables! {
@@ -23,8 +29,12 @@ fmi2::variables! {
         phi: Real { vr: 1, causality: Input, variability: Continuous, start: 20.0, unit: "deg" },
         /// wire temperature command, degC
         T_cmd: Real { vr: 10, causality: Output, variability: Discrete, initial: Calculated, unit: "degC", deps: None },
-        /// feed-forward part of the command (0 when feed-forward is off), degC
+        /// feed-forward part of the command (paper: the open-loop map, 0 when off; tracking: the hysteresis inverse), degC
         T_ff: Real { vr: 11, causality: Output, variability: Discrete, initial: Calculated, unit: "degC", deps: None },
+        /// tracking: the Smith-predicted angle (the internal model without the delay, corrected by the measured angle); paper: phi, deg
+        phi_predicted: Real { vr: 12, causality: Output, variability: Discrete, initial: Calculated, unit: "deg", deps: None },
+        /// tracking: martensite fraction of the internal model without delay; paper: 0
+        xi_model: Real { vr: 13, causality: Output, variability: Discrete, initial: Calculated, deps: None },
         /// proportional gain on e = phi - phi_ref in rad, K/rad
         Kp: Real { vr: 100, causality: Parameter, variability: Tunable, initial: Exact, start: tuned_gains::KP, unit: "K/rad" },
         /// integral gain, K/(rad.s)
@@ -39,8 +49,76 @@ fmi2::variables! {
         T_filter: Real { vr: 105, causality: Parameter, variability: Tunable, initial: Exact, start: 0.05, unit: "s", min: 0.0 },
         /// sample period of the controller, s
         sample_period: Real { vr: 106, causality: Parameter, variability: Fixed, initial: Exact, start: 0.01, unit: "s", min: 1e-6 },
-        /// add the open-loop pre-compensator T_ff(phi_ref) to the PID output
+        /// tracking: time the plant must be at rest after a transformation before the observer compares it with the internal model, s
+        settle: Real { vr: 107, causality: Parameter, variability: Tunable, initial: Exact, start: 0.15, unit: "s", min: 0.0 },
+        /// tracking: distance kept from the hysteresis band's edges while holding, K
+        band_margin: Real { vr: 108, causality: Parameter, variability: Tunable, initial: Exact, start: 3.0, unit: "K", min: 0.0 },
+        /// tracking: time the command stays on the transformation branch after a move, s
+        dwell: Real { vr: 109, causality: Parameter, variability: Tunable, initial: Exact, start: 0.2, unit: "s", min: 0.0 },
+        /// tracking: time constant of a heat path between T_cmd and the wire (SmaWireThermal's driver tau_drive), s; 0 = none (SmaFinger driven directly)
+        tau_drive: Real { vr: 110, causality: Parameter, variability: Fixed, initial: Exact, start: 0.0, unit: "s", min: 0.0 },
+        /// tracking: passive cooling time constant of the wire on that heat path, rho c d / (4 h), s (0.985 for SmaWireThermal's defaults)
+        tau_passive: Real { vr: 111, causality: Parameter, variability: Fixed, initial: Exact, start: 0.985, unit: "s", min: 0.0 },
+        /// tracking: ambient temperature the wire cools towards on that heat path, degC
+        T_ambient: Real { vr: 112, causality: Parameter, variability: Fixed, initial: Exact, start: 23.0, unit: "degC" },
+        /// paper: add the open-loop pre-compensator T_ff(phi_ref) to the PID output
         feedforward: Boolean { vr: 200, causality: Parameter, variability: Tunable, initial: Exact, start: true },
+        /// tracking: the feedback scheduled over the Table I linearisations while on a branch
+        tracking_feedback: Boolean { vr: 201, causality: Parameter, variability: Tunable, initial: Exact, start: true },
+        /// 0 = paper (LMI PID + open-loop feed-forward), 1 = tracking (hysteresis inverse + Smith predictor + scheduled feedback)
+        strategy: Integer { vr: 210, causality: Parameter, variability: Fixed, initial: Exact, start: 1, min: 0, max: 1 },
+        // The internal finger of the tracking strategy: SmaFinger's parameters, names and
+        // defaults (a test keeps them equal to SmaFinger's declaration).
+        /// internal model: Young's modulus of pure austenite E_A, Pa
+        E_A: Real { vr: 300, causality: Parameter, variability: Fixed, initial: Exact, start: 69e9, unit: "Pa", min: 0.0 },
+        /// internal model: Young's modulus of pure martensite E_M, Pa
+        E_M: Real { vr: 301, causality: Parameter, variability: Fixed, initial: Exact, start: 30e9, unit: "Pa", min: 0.0 },
+        /// internal model: thermal expansion coefficient of austenite, 1/degC
+        alpha_A: Real { vr: 302, causality: Parameter, variability: Fixed, initial: Exact, start: 1.1e-5, unit: "1/degC" },
+        /// internal model: thermal expansion coefficient of martensite, 1/degC
+        alpha_M: Real { vr: 303, causality: Parameter, variability: Fixed, initial: Exact, start: 6.6e-6, unit: "1/degC" },
+        /// internal model: austenite start temperature A_s, degC
+        A_s: Real { vr: 304, causality: Parameter, variability: Fixed, initial: Exact, start: 65.5, unit: "degC" },
+        /// internal model: austenite finish temperature A_f, degC
+        A_f: Real { vr: 305, causality: Parameter, variability: Fixed, initial: Exact, start: 90.5, unit: "degC" },
+        /// internal model: martensite start temperature M_s, degC
+        M_s: Real { vr: 306, causality: Parameter, variability: Fixed, initial: Exact, start: 50.0, unit: "degC" },
+        /// internal model: martensite finish temperature M_f, degC
+        M_f: Real { vr: 307, causality: Parameter, variability: Fixed, initial: Exact, start: 25.0, unit: "degC" },
+        /// internal model: reference temperature of zero thermal strain T_ref, degC
+        T_ref: Real { vr: 308, causality: Parameter, variability: Fixed, initial: Exact, start: 23.0, unit: "degC" },
+        /// internal model: fraction left untransformed at the finish temperatures
+        finish_fraction: Real { vr: 309, causality: Parameter, variability: Fixed, initial: Exact, start: 0.01, min: 0.0, max: 1.0 },
+        /// internal model: maximum transformation strain H
+        H_max: Real { vr: 310, causality: Parameter, variability: Fixed, initial: Exact, start: 0.035, min: 0.0 },
+        /// internal model: number of SMA tendons acting in parallel (whole number)
+        n_wires: Real { vr: 311, causality: Parameter, variability: Fixed, initial: Exact, start: 2.0, min: 1.0 },
+        /// internal model: wire diameter, m
+        d_wire: Real { vr: 312, causality: Parameter, variability: Fixed, initial: Exact, start: 0.0001, unit: "m", min: 0.0 },
+        /// internal model: wire length (stress-free austenite at T_ref), m
+        L_wire: Real { vr: 313, causality: Parameter, variability: Fixed, initial: Exact, start: 0.2762662065840509, unit: "m", min: 0.0 },
+        /// internal model: tendon strain with the link horizontal, relative to L_wire
+        eps_horizontal: Real { vr: 314, causality: Parameter, variability: Fixed, initial: Exact, start: -0.00020967619000908204 },
+        /// internal model: link mass M, kg
+        M: Real { vr: 315, causality: Parameter, variability: Fixed, initial: Exact, start: 0.03, unit: "kg", min: 0.0 },
+        /// internal model: link length l, m
+        l: Real { vr: 316, causality: Parameter, variability: Fixed, initial: Exact, start: 0.05, unit: "m", min: 0.0 },
+        /// internal model: tendon moment arm delta about the pivot, m
+        delta: Real { vr: 317, causality: Parameter, variability: Fixed, initial: Exact, start: 0.0065, unit: "m", min: 0.0 },
+        /// internal model: gravitational acceleration, m/s2
+        g: Real { vr: 318, causality: Parameter, variability: Fixed, initial: Exact, start: 9.81, unit: "m/s2" },
+        /// internal model: joint damping ratio relative to the martensite wire mode
+        zeta: Real { vr: 319, causality: Parameter, variability: Tunable, initial: Exact, start: 1.5, min: 0.0 },
+        /// internal model: external torque on the joint, positive pulling the link down, N.m
+        load_torque: Real { vr: 320, causality: Parameter, variability: Tunable, initial: Exact, start: 0.0, unit: "N.m" },
+        /// internal model: transport delay between T_cmd and the wire, s (the Smith predictor's delay)
+        delay: Real { vr: 321, causality: Parameter, variability: Fixed, initial: Exact, start: 0.4, unit: "s", min: 0.0 },
+        /// internal model: initial angle with the wire cold and fully martensite, deg below the horizontal
+        phi0: Real { vr: 322, causality: Parameter, variability: Fixed, initial: Exact, start: 20.0, unit: "deg" },
+        /// internal model: wire temperature at which the cold angle is exactly phi0, degC
+        T_phi0: Real { vr: 323, causality: Parameter, variability: Fixed, initial: Exact, start: 33.0, unit: "degC" },
+        /// internal model: wire temperature before the start time, degC
+        T_wire0: Real { vr: 324, causality: Parameter, variability: Fixed, initial: Exact, start: 23.0, unit: "degC" },
     }
 }
 
@@ -48,7 +126,7 @@ fmi2::variables! {
 pub static DECL: ModelDecl = ModelDecl {
     model_identifier: "SmaPid",
     model_name: "SmaPid",
-    description: "Sampled PID with feed-forward pre-compensator for the SMA finger; gains tuned by LQR posed as LMIs",
+    description: "Controller of the SMA finger: the paper's sampled PID with feed-forward (gains tuned by LQR posed as LMIs), or hysteresis-aware tracking with an internal finger model and a Smith predictor",
     version: env!("CARGO_PKG_VERSION"),
     units: &[
         units::DEG,
@@ -57,6 +135,13 @@ pub static DECL: ModelDecl = ModelDecl {
         units::K_PER_RAD_S,
         units::K_S_PER_RAD,
         units::S,
+        units::K,
+        units::PA,
+        units::PER_DEG_C,
+        units::M,
+        units::KG,
+        units::M_PER_S2,
+        units::N_M,
     ],
     log_categories: fmi2::STANDARD_LOG_CATEGORIES,
     default_experiment: DefaultExperiment {
@@ -93,10 +178,17 @@ fn pid_params(v: &PidVars) -> PidParams {
     }
 }
 
+/// The strategy behind SmaPid.fmu.
+enum Strategy {
+    /// 0: the paper's PID with the open-loop feed-forward
+    Paper { pid: Pid, map: FeedForward },
+    /// 1: the tracking controller (boxed: it holds two internal plants)
+    Tracking(Box<Tracking>),
+}
+
 /// The controller behind SmaPid.fmu.
 pub struct PidController {
-    pid: Pid,
-    map: FeedForward,
+    strategy: Strategy,
 }
 
 /// The feed-forward temperature, degC (0 when feed-forward is off).
@@ -108,14 +200,26 @@ fn feedforward(map: &FeedForward, v: &PidVars) -> f64 {
     }
 }
 
-impl PidController {
-    fn inputs(&self, v: &PidVars) -> PidInputs {
-        PidInputs {
-            phi_ref_deg: v.phi_ref,
-            phi_deg: v.phi,
-            feedforward: feedforward(&self.map, v),
-        }
+fn paper_inputs(map: &FeedForward, v: &PidVars) -> PidInputs {
+    PidInputs {
+        phi_ref_deg: v.phi_ref,
+        phi_deg: v.phi,
+        feedforward: feedforward(map, v),
     }
+}
+
+fn tracking_inputs(v: &PidVars) -> sma_control::TrackingInputs {
+    sma_control::TrackingInputs {
+        phi_ref_deg: v.phi_ref,
+        phi_deg: v.phi,
+    }
+}
+
+/// Writes the tracking controller's outputs besides T_cmd.
+fn publish_tracking(c: &Tracking, vars: &mut PidVars) {
+    vars.T_ff = c.last().feedforward;
+    vars.phi_predicted = c.predicted_angle();
+    vars.xi_model = c.model().xi_now;
 }
 
 impl Model for PidController {
@@ -124,60 +228,124 @@ impl Model for PidController {
     const GUID: &'static [u8; 39] = &GUID;
 
     fn initialize(vars: &mut PidVars, start_time: f64) -> Result<PidController, String> {
-        let map = feedforward_map()?;
-        let params = pid_params(vars);
-        // Until the first sample the command is what that sample will ask for with an empty
-        // integral: feed-forward plus the proportional term.
-        let t_ff = feedforward(&map, vars);
-        let error = (vars.phi - vars.phi_ref).to_radians();
-        let initial = t_ff + params.kp * error;
-        let pid = Pid::new(params, start_time, initial).map_err(|e| e.to_string())?;
-        vars.T_cmd = pid.output();
-        vars.T_ff = t_ff;
-        Ok(PidController { pid, map })
+        match vars.strategy {
+            0 => {
+                let map = feedforward_map()?;
+                let params = pid_params(vars);
+                // Until the first sample the command is what that sample will ask for with an
+                // empty integral: feed-forward plus the proportional term.
+                let t_ff = feedforward(&map, vars);
+                let error = (vars.phi - vars.phi_ref).to_radians();
+                let initial = t_ff + params.kp * error;
+                let pid = Pid::new(params, start_time, initial).map_err(|e| e.to_string())?;
+                vars.T_cmd = pid.output();
+                vars.T_ff = t_ff;
+                vars.phi_predicted = vars.phi;
+                vars.xi_model = 0.0;
+                Ok(PidController {
+                    strategy: Strategy::Paper { pid, map },
+                })
+            }
+            1 => {
+                let c = pid_model::build(vars, start_time)?;
+                // the output a master reads now is what the first sample will ask for
+                vars.T_cmd = c.peek(start_time, tracking_inputs(vars));
+                publish_tracking(&c, vars);
+                Ok(PidController {
+                    strategy: Strategy::Tracking(Box::new(c)),
+                })
+            }
+            s => Err(format!(
+                "invalid parameter strategy = {s}: must be 0 (paper) or 1 (tracking)"
+            )),
+        }
     }
 
     fn do_step(&mut self, vars: &mut PidVars, t: f64, h: f64) -> Result<(), String> {
-        let inputs = self.inputs(vars);
-        vars.T_cmd = self.pid.advance(t, h, inputs).map_err(|e| e.to_string())?;
-        vars.T_ff = inputs.feedforward;
+        match &mut self.strategy {
+            Strategy::Paper { pid, map } => {
+                let inputs = paper_inputs(map, vars);
+                vars.T_cmd = pid.advance(t, h, inputs).map_err(|e| e.to_string())?;
+                vars.T_ff = inputs.feedforward;
+                vars.phi_predicted = vars.phi;
+            }
+            Strategy::Tracking(c) => {
+                vars.T_cmd = c
+                    .advance(t, h, tracking_inputs(vars))
+                    .map_err(|e| e.to_string())?;
+                publish_tracking(c, vars);
+            }
+        }
         Ok(())
     }
 
     fn tunables_changed(&mut self, vars: &PidVars) -> Result<(), String> {
-        self.pid
-            .set_params(pid_params(vars))
-            .map_err(|e| e.to_string())
+        match &mut self.strategy {
+            Strategy::Paper { pid, .. } => {
+                pid.set_params(pid_params(vars)).map_err(|e| e.to_string())
+            }
+            Strategy::Tracking(c) => {
+                let model = pid_model::model_params(vars)?;
+                let mut next = c.as_ref().clone();
+                next.set_params(pid_model::tuning(vars))
+                    .map_err(|e| e.to_string())?;
+                next.set_model(model).map_err(|e| e.to_string())?;
+                **c = next;
+                Ok(())
+            }
+        }
     }
 
     fn save(&self, w: &mut Writer) {
-        let s = self.pid.state();
-        w.f64(s.t0);
-        w.u64(s.next_sample);
-        w.f64(s.integral);
-        w.f64(s.derivative);
-        w.f64(s.prev_phi);
-        w.f64(s.output);
+        match &self.strategy {
+            Strategy::Paper { pid, .. } => {
+                w.u32(0);
+                let s = pid.state();
+                w.f64(s.t0);
+                w.u64(s.next_sample);
+                w.f64(s.integral);
+                w.f64(s.derivative);
+                w.f64(s.prev_phi);
+                w.f64(s.output);
+            }
+            Strategy::Tracking(c) => {
+                w.u32(1);
+                pid_model::save(c, w);
+            }
+        }
     }
 
     fn load(vars: &PidVars, r: &mut Reader) -> Result<PidController, String> {
-        let state = PidState {
-            t0: r.finite_f64()?,
-            next_sample: r.u64()?,
-            integral: r.finite_f64()?,
-            derivative: r.finite_f64()?,
-            // NaN marks "no sample yet", so it is the one non-finite value allowed here.
-            prev_phi: r.f64()?,
-            output: r.finite_f64()?,
-        };
-        if state.prev_phi.is_infinite() {
-            return Err("FMU state holds an infinite previous angle".into());
+        let tag = r.u32()?;
+        if tag as i32 != vars.strategy {
+            return Err(format!(
+                "FMU state is for strategy {tag}, the instance runs strategy {}",
+                vars.strategy
+            ));
         }
-        let pid = Pid::from_state(pid_params(vars), state).map_err(|e| e.to_string())?;
-        Ok(PidController {
-            pid,
-            map: feedforward_map()?,
-        })
+        let strategy = match tag {
+            0 => {
+                let state = PidState {
+                    t0: r.finite_f64()?,
+                    next_sample: r.u64()?,
+                    integral: r.finite_f64()?,
+                    derivative: r.finite_f64()?,
+                    // NaN marks "no sample yet", so it is the one non-finite value allowed here.
+                    prev_phi: r.f64()?,
+                    output: r.finite_f64()?,
+                };
+                if state.prev_phi.is_infinite() {
+                    return Err("FMU state holds an infinite previous angle".into());
+                }
+                let pid = Pid::from_state(pid_params(vars), state).map_err(|e| e.to_string())?;
+                Strategy::Paper {
+                    pid,
+                    map: feedforward_map()?,
+                }
+            }
+            _ => Strategy::Tracking(Box::new(pid_model::load(vars, r)?)),
+        };
+        Ok(PidController { strategy })
     }
 }
 
@@ -216,6 +384,7 @@ mod tests {
     #[test]
     fn a_low_finger_is_heated_above_the_feedforward() {
         let mut v = PidVars::start();
+        v.strategy = 0;
         v.phi_ref = 10.0;
         v.phi = 15.0;
         let mut c = PidController::initialize(&mut v, 0.0).expect("valid");
@@ -225,5 +394,106 @@ mod tests {
             t += 0.01;
         }
         assert!(v.T_cmd > v.T_ff, "{} vs {}", v.T_cmd, v.T_ff);
+    }
+
+    #[test]
+    fn the_internal_model_takes_smafingers_names_and_defaults() {
+        use crate::finger::FingerVars;
+        let finger = <FingerVars as Variables>::TABLE;
+        let pid = <PidVars as Variables>::TABLE;
+        let mut shared = 0;
+        for name in pid_model::NAMES.iter().chain(["T_wire0"].iter()) {
+            let f = finger
+                .iter()
+                .find(|v| v.name == *name)
+                .expect("SmaFinger has it");
+            let p = pid.iter().find(|v| v.name == *name).expect("SmaPid has it");
+            assert_eq!(f.ty, p.ty, "{name}: type, start, unit and bounds");
+            assert_eq!(f.variability, p.variability, "{name}");
+            assert_eq!(f.causality, p.causality, "{name}");
+            shared += 1;
+        }
+        assert_eq!(shared, sma_physics::N_FIELDS + 1);
+        let from_vars = pid_model::model_params(&PidVars::start()).expect("valid");
+        assert_eq!(from_vars.to_array(), Params::calibrated().to_array());
+    }
+
+    #[test]
+    fn tracking_is_the_default_and_paper_is_zero() {
+        let mut v = PidVars::start();
+        assert_eq!(v.strategy, 1);
+        let c = PidController::initialize(&mut v, 0.0).expect("valid");
+        assert!(matches!(c.strategy, Strategy::Tracking(_)));
+        v.strategy = 2;
+        let e = PidController::initialize(&mut v, 0.0)
+            .err()
+            .expect("refused");
+        assert!(e.contains("strategy = 2"), "{e}");
+    }
+
+    #[test]
+    fn an_invalid_internal_model_is_refused_with_the_variable_named() {
+        let mut v = PidVars::start();
+        v.A_f = 60.0;
+        let e = PidController::initialize(&mut v, 0.0)
+            .err()
+            .expect("refused");
+        assert!(e.contains("A_f = 60") && e.contains("A_s = 65.5"), "{e}");
+        let mut v = PidVars::start();
+        v.T_phi0 = 70.0;
+        let e = PidController::initialize(&mut v, 0.0)
+            .err()
+            .expect("refused");
+        assert!(e.contains("T_phi0 = 70"), "{e}");
+        let mut v = PidVars::start();
+        v.delay = 100.0;
+        let e = PidController::initialize(&mut v, 0.0)
+            .err()
+            .expect("refused");
+        assert!(e.contains("delay = 100"), "{e}");
+        // the paper strategy does not use the internal model
+        let mut v = PidVars::start();
+        v.strategy = 0;
+        v.A_f = 60.0;
+        assert!(PidController::initialize(&mut v, 0.0).is_ok());
+    }
+
+    fn run(c: &mut PidController, v: &mut PidVars, from: usize, n: usize) -> Vec<f64> {
+        (from..from + n)
+            .map(|k| {
+                // a finger-like input: moves once the command has acted
+                v.phi = 32.0 - 0.002 * k as f64;
+                c.do_step(v, k as f64 * 1e-3, 1e-3).expect("step");
+                v.T_cmd
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_saved_tracking_state_continues_bit_for_bit() {
+        let mut v = PidVars::start();
+        v.phi_ref = 10.0;
+        v.phi = 32.0;
+        v.phi0 = 32.0;
+        v.T_phi0 = 23.0;
+        let mut a = PidController::initialize(&mut v, 0.0).expect("valid");
+        run(&mut a, &mut v, 0, 700);
+        let mut w = Writer::new();
+        a.save(&mut w);
+        let bytes = w.bytes;
+        let mut r = Reader::new(&bytes);
+        let mut b = PidController::load(&v, &mut r).expect("loads");
+        r.finish().expect("nothing left over");
+        let mut va = v.clone();
+        va.phi_ref = 25.0;
+        let mut vb = va.clone();
+        let xa = run(&mut a, &mut va, 700, 3000);
+        let xb = run(&mut b, &mut vb, 700, 3000);
+        assert_eq!(xa, xb);
+        assert!(xa.iter().any(|&t| t != xa[0]), "the run must move");
+        // a damaged state is refused
+        let mut damaged = bytes.clone();
+        damaged.truncate(bytes.len() - 3);
+        assert!(PidController::load(&v, &mut Reader::new(&damaged)).is_err());
     }
 }

@@ -63,6 +63,8 @@ pub const KG: Unit = Unit {
     ..unit("kg")
 };
 pub const S: Unit = Unit { s: 1, ..unit("s") };
+/// a temperature difference, K
+pub const K: Unit = Unit { k: 1, ..unit("K") };
 pub const M_PER_S2: Unit = Unit {
     m: 1,
     s: -2,

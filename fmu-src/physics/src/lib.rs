@@ -36,7 +36,7 @@ pub mod wire;
 
 pub use delay::{DELAY_CAPACITY, max_jitter};
 pub use kinetics::Branch;
-pub use model::DT_MAX;
+pub use model::{DT_MAX, Model};
 pub use params::{
     FIELDS, FieldInfo, FingerParams, N_FIELDS, ParamError, Params, RATE_MAX, SmaParams, WireParams,
 };

@@ -9,7 +9,8 @@
 //! * [`linearise`]: the finger at the Table I points (eqs. 8–10, 20, corrected);
 //! * [`closed_loop`]: the nonlinear Fig. 7 loop, to judge gains;
 //! * [`default_design`]: the finger's default gains and why;
-//! * [`gains_file`]: the PID FMU's defaults file.
+//! * [`gains_file`]: the PID FMU's defaults file;
+//! * [`tracking_design`]: the tracking strategy's gain schedule and its file.
 
 #![forbid(unsafe_code)]
 
@@ -23,6 +24,7 @@ pub mod linearise;
 pub mod lmi;
 pub mod lyap;
 pub mod scaling;
+pub mod tracking_design;
 pub mod verify;
 
 pub use care::{CareSolution, care};

@@ -18,6 +18,7 @@ use sma_tune::closed_loop::{LoopSetup, StepResponse, step_response};
 use sma_tune::default_design::{self, FingerDesign};
 use sma_tune::gains_file::{self, PidGains};
 use sma_tune::linearise::table1_points;
+use sma_tune::tracking_design::{self, ScheduleEntry};
 
 /// References of the paper's Figs. 8–11, deg.
 const REFERENCES: [f64; 4] = [5.0, 10.0, 15.0, 20.0];
@@ -213,6 +214,28 @@ fn report(p: &Params, d: &FingerDesign) {
     }
 }
 
+fn print_schedule(entries: &[ScheduleEntry]) {
+    println!(
+        "\nTracking strategy: gain schedule over the 15 Table I linearisations (one LMI vertex each, CARE optimum written):"
+    );
+    println!(
+        "  {:<8} {:>7} {:>8} {:>13} {:>13} {:>13} {:>9}",
+        "point", "ξ", "φ0 deg", "K_P °C/rad", "K_I °C/(rad·s)", "K_D °C·s/rad", "LMI−CARE"
+    );
+    for e in entries {
+        println!(
+            "  {:<8} {:>7.4} {:>8.2} {:>+13.5e} {:>+13.5e} {:>+13.5e} {:>9.1e}",
+            e.point.label,
+            e.point.lin.xi,
+            e.point.lin.phi_deg,
+            e.gains.kp,
+            e.gains.ki,
+            e.gains.kd,
+            e.lmi_care_diff
+        );
+    }
+}
+
 fn main() -> ExitCode {
     let mut mode = Mode::Write;
     let mut out: Option<PathBuf> = None;
@@ -251,6 +274,37 @@ fn main() -> ExitCode {
     };
     report(&p, &design);
     let text = gains_file::render(&design.gains, &default_design::describe(&design));
+    let schedule = match tracking_design::tracking_schedule(&p) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("error: tracking schedule: {e}");
+            return ExitCode::FAILURE;
+        }
+    };
+    print_schedule(&schedule);
+    let schedule_path = tracking_design::schedule_path();
+    match mode {
+        Mode::Print => {}
+        Mode::Write => {
+            if let Err(e) = std::fs::write(&schedule_path, tracking_design::render(&schedule)) {
+                eprintln!("error: cannot write {}: {e}", schedule_path.display());
+                return ExitCode::FAILURE;
+            }
+            println!("\nwrote {}", schedule_path.display());
+        }
+        Mode::Check => {
+            let diff =
+                tracking_design::max_rel_diff(&sma_control::tracking_schedule::POINTS, &schedule);
+            if diff > 1e-9 {
+                eprintln!(
+                    "\n{} is stale (differs by {diff:e}); run `cargo run --release -p sma-tune`",
+                    schedule_path.display()
+                );
+                return ExitCode::FAILURE;
+            }
+            println!("\n{} is up to date", schedule_path.display());
+        }
+    }
     match mode {
         Mode::Print => ExitCode::SUCCESS,
         Mode::Write => match std::fs::write(&path, text) {
