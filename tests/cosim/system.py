@@ -53,9 +53,11 @@ RECORD = (
 
 def start_values(phi_ref=PHI_REF_DEG):
     """Component name -> {variable: start value}. Python types follow the FMI types (bool for
-    Boolean, float for Real), since the SSP and container writers serialise them by type."""
+    Boolean, int for Integer, float for Real), since the SSP and container writers serialise
+    them by type. This loop is issue #5's: SmaPid runs the paper's strategy (0); the tracking
+    strategy with the heat path in its internal model is cosim/tracking_thermal.py."""
     return {
-        "pid": {"phi_ref": float(phi_ref)},
+        "pid": {"phi_ref": float(phi_ref), "strategy": 0},
         "thermal": {
             "driver": True,
             "T_wire0": AMBIENT_DEGC,
