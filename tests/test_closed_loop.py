@@ -20,7 +20,8 @@ def test_reference_reached_without_overshoot(responses, ref):
     r = responses[ref]
     assert r["finger.phi"][0] == pytest.approx(32.0, abs=1e-9), "the loop starts at 32 deg"
     assert abs(r["finger.phi"][-1] - ref) <= 0.3, f"final angle {r['finger.phi'][-1]:.3f}"
-    assert overshoot(r, ref) <= 1.0
+    # The README's closed-loop table prints the overshoot to two decimals as 0.00.
+    assert overshoot(r, ref) < 0.005
 
 
 @pytest.mark.parametrize("ref", [5.0, 10.0, 15.0])

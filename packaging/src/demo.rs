@@ -1,5 +1,6 @@
-//! The closed-loop demo the main job ends with: the paper's Figs. 8-11 reproduced by fmpy
-//! driving dist/SmaPid.fmu and dist/SmaFinger.fmu (tests/cosim/closed_loop.py).
+//! The closed-loop demo the main job ends with: fmpy drives dist/SmaPid.fmu and
+//! dist/SmaFinger.fmu with both SmaPid strategies, `paper` (Figs. 8-11) and `tracking`, on
+//! five steps and a staircase (tests/cosim/closed_loop.py).
 
 use std::path::Path;
 use std::process::Command;
@@ -7,7 +8,7 @@ use std::process::Command;
 use crate::Error;
 
 /// Makes the pinned Python venv (fmpy, matplotlib) exist, then runs the demo script, which
-/// writes CSV and PNG files into `out` and prints the table of final angles.
+/// writes CSV and PNG files into `out` and prints the markdown table the README shows.
 pub fn run_closed_loop(root: &Path, dist: &Path, out: &Path) -> Result<(), Error> {
     run(
         Command::new("bash")

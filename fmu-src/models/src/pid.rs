@@ -181,7 +181,7 @@ fn pid_params(v: &PidVars) -> PidParams {
 /// The strategy behind SmaPid.fmu.
 enum Strategy {
     /// 0: the paper's PID with the open-loop feed-forward
-    Paper { pid: Pid, map: FeedForward },
+    Paper { pid: Pid, map: Box<FeedForward> },
     /// 1: the tracking controller (boxed: it holds two internal plants)
     Tracking(Box<Tracking>),
 }
@@ -243,7 +243,10 @@ impl Model for PidController {
                 vars.phi_predicted = vars.phi;
                 vars.xi_model = 0.0;
                 Ok(PidController {
-                    strategy: Strategy::Paper { pid, map },
+                    strategy: Strategy::Paper {
+                        pid,
+                        map: Box::new(map),
+                    },
                 })
             }
             1 => {
@@ -340,7 +343,7 @@ impl Model for PidController {
                 let pid = Pid::from_state(pid_params(vars), state).map_err(|e| e.to_string())?;
                 Strategy::Paper {
                     pid,
-                    map: feedforward_map()?,
+                    map: Box::new(feedforward_map()?),
                 }
             }
             _ => Strategy::Tracking(Box::new(pid_model::load(vars, r)?)),
