@@ -11,10 +11,11 @@
 //!   SmaFinger parameters under the same names and defaults (`pid_model.rs`).
 
 use fmi2::decl::{DefaultExperiment, ModelDecl};
+use fmi2::model::{StepOutcome, StepResult};
 use fmi2::snapshot::{Reader, Writer};
 use fmi2::{Model, Variables};
-use sma_control::pid::{PidInputs, PidState};
-use sma_control::{FeedForward, Pid, PidParams, Tracking, tuned_gains};
+use sma_control::pid::{PidError, PidInputs, PidState};
+use sma_control::{FeedForward, Pid, PidParams, Tracking, TrackingError, tuned_gains};
 use sma_physics::{Params, statics, table1};
 
 use crate::pid_model;
@@ -68,57 +69,57 @@ fmi2::variables! {
         /// 0 = paper (LMI PID + open-loop feed-forward), 1 = tracking (hysteresis inverse + Smith predictor + scheduled feedback)
         strategy: Integer { vr: 210, causality: Parameter, variability: Fixed, initial: Exact, start: 1, min: 0, max: 1 },
         // The internal finger of the tracking strategy: SmaFinger's parameters, names and
-        // defaults (a test keeps them equal to SmaFinger's declaration).
+        // declarations (a test keeps them equal to SmaFinger's).
         /// internal model: Young's modulus of pure austenite E_A, Pa
-        E_A: Real { vr: 300, causality: Parameter, variability: Fixed, initial: Exact, start: 69e9, unit: "Pa", min: 0.0 },
+        E_A: Real { vr: 300, causality: Parameter, variability: Fixed, initial: Exact, start: 69e9, unit: "Pa", min: 1e6 },
         /// internal model: Young's modulus of pure martensite E_M, Pa
-        E_M: Real { vr: 301, causality: Parameter, variability: Fixed, initial: Exact, start: 30e9, unit: "Pa", min: 0.0 },
+        E_M: Real { vr: 301, causality: Parameter, variability: Fixed, initial: Exact, start: 30e9, unit: "Pa", min: 1e6 },
         /// internal model: thermal expansion coefficient of austenite, 1/degC
         alpha_A: Real { vr: 302, causality: Parameter, variability: Fixed, initial: Exact, start: 1.1e-5, unit: "1/degC" },
         /// internal model: thermal expansion coefficient of martensite, 1/degC
         alpha_M: Real { vr: 303, causality: Parameter, variability: Fixed, initial: Exact, start: 6.6e-6, unit: "1/degC" },
-        /// internal model: austenite start temperature A_s, degC
+        /// internal model: austenite start temperature A_s, degC (calibrated to Table I; the paper's Table II says 66)
         A_s: Real { vr: 304, causality: Parameter, variability: Fixed, initial: Exact, start: 65.5, unit: "degC" },
-        /// internal model: austenite finish temperature A_f, degC
+        /// internal model: austenite finish temperature A_f, degC (calibrated; Table II says 83)
         A_f: Real { vr: 305, causality: Parameter, variability: Fixed, initial: Exact, start: 90.5, unit: "degC" },
-        /// internal model: martensite start temperature M_s, degC
+        /// internal model: martensite start temperature M_s, degC (calibrated; Table II says 49)
         M_s: Real { vr: 306, causality: Parameter, variability: Fixed, initial: Exact, start: 50.0, unit: "degC" },
-        /// internal model: martensite finish temperature M_f, degC
+        /// internal model: martensite finish temperature M_f, degC (calibrated; Table II says 33)
         M_f: Real { vr: 307, causality: Parameter, variability: Fixed, initial: Exact, start: 25.0, unit: "degC" },
         /// internal model: reference temperature of zero thermal strain T_ref, degC
         T_ref: Real { vr: 308, causality: Parameter, variability: Fixed, initial: Exact, start: 23.0, unit: "degC" },
-        /// internal model: fraction left untransformed at the finish temperatures
-        finish_fraction: Real { vr: 309, causality: Parameter, variability: Fixed, initial: Exact, start: 0.01, min: 0.0, max: 1.0 },
-        /// internal model: maximum transformation strain H
-        H_max: Real { vr: 310, causality: Parameter, variability: Fixed, initial: Exact, start: 0.035, min: 0.0 },
-        /// internal model: number of SMA tendons acting in parallel (whole number)
-        n_wires: Real { vr: 311, causality: Parameter, variability: Fixed, initial: Exact, start: 2.0, min: 1.0 },
+        /// internal model: fraction left untransformed at the finish temperatures (the 0.01 of Tanaka's law)
+        finish_fraction: Real { vr: 309, causality: Parameter, variability: Fixed, initial: Exact, start: 0.01, min: 1e-6, max: 0.5 },
+        /// internal model: maximum transformation strain H (Table II), upper bound of the wire's pre-strain
+        H_max: Real { vr: 310, causality: Parameter, variability: Fixed, initial: Exact, start: 0.035, min: 1e-6, max: 0.2 },
+        /// internal model: number of SMA tendons acting in parallel: a whole number, so an Integer (1..=1000, the physics' range)
+        n_wires: Integer { vr: 311, causality: Parameter, variability: Fixed, initial: Exact, start: 2, min: 1, max: 1000 },
         /// internal model: wire diameter, m
-        d_wire: Real { vr: 312, causality: Parameter, variability: Fixed, initial: Exact, start: 0.0001, unit: "m", min: 0.0 },
+        d_wire: Real { vr: 312, causality: Parameter, variability: Fixed, initial: Exact, start: 0.0001, unit: "m", min: 1e-6 },
         /// internal model: wire length (stress-free austenite at T_ref), m
-        L_wire: Real { vr: 313, causality: Parameter, variability: Fixed, initial: Exact, start: 0.2762662065840509, unit: "m", min: 0.0 },
+        L_wire: Real { vr: 313, causality: Parameter, variability: Fixed, initial: Exact, start: 0.2762662065840509, unit: "m", min: 1e-6 },
         /// internal model: tendon strain with the link horizontal, relative to L_wire
         eps_horizontal: Real { vr: 314, causality: Parameter, variability: Fixed, initial: Exact, start: -0.00020967619000908204 },
         /// internal model: link mass M, kg
-        M: Real { vr: 315, causality: Parameter, variability: Fixed, initial: Exact, start: 0.03, unit: "kg", min: 0.0 },
-        /// internal model: link length l, m
-        l: Real { vr: 316, causality: Parameter, variability: Fixed, initial: Exact, start: 0.05, unit: "m", min: 0.0 },
+        M: Real { vr: 315, causality: Parameter, variability: Fixed, initial: Exact, start: 0.03, unit: "kg", min: 1e-6 },
+        /// internal model: link length l (uniform rod pivoted at one end), m
+        l: Real { vr: 316, causality: Parameter, variability: Fixed, initial: Exact, start: 0.05, unit: "m", min: 1e-6 },
         /// internal model: tendon moment arm delta about the pivot, m
-        delta: Real { vr: 317, causality: Parameter, variability: Fixed, initial: Exact, start: 0.0065, unit: "m", min: 0.0 },
+        delta: Real { vr: 317, causality: Parameter, variability: Fixed, initial: Exact, start: 0.0065, unit: "m", min: 1e-6 },
         /// internal model: gravitational acceleration, m/s2
-        g: Real { vr: 318, causality: Parameter, variability: Fixed, initial: Exact, start: 9.81, unit: "m/s2" },
-        /// internal model: joint damping ratio relative to the martensite wire mode
+        g: Real { vr: 318, causality: Parameter, variability: Fixed, initial: Exact, start: 9.81, unit: "m/s2", min: 1e-6 },
+        /// internal model: joint damping ratio relative to the martensite wire mode (1.5: critical on the stiffer hot mode)
         zeta: Real { vr: 319, causality: Parameter, variability: Tunable, initial: Exact, start: 1.5, min: 0.0 },
         /// internal model: external torque on the joint, positive pulling the link down, N.m
         load_torque: Real { vr: 320, causality: Parameter, variability: Tunable, initial: Exact, start: 0.0, unit: "N.m" },
-        /// internal model: transport delay between T_cmd and the wire, s (the Smith predictor's delay)
+        /// internal model: transport delay between T_wire and the wire (stands in for heat transfer), s
         delay: Real { vr: 321, causality: Parameter, variability: Fixed, initial: Exact, start: 0.4, unit: "s", min: 0.0 },
-        /// internal model: initial angle with the wire cold and fully martensite, deg below the horizontal
-        phi0: Real { vr: 322, causality: Parameter, variability: Fixed, initial: Exact, start: 20.0, unit: "deg" },
+        /// internal model: initial angle with the wire cold and fully martensite, deg below the horizontal; sets the wire pre-strain
+        phi0: Real { vr: 322, causality: Parameter, variability: Fixed, initial: Exact, start: 20.0, unit: "deg", min: -89.0, max: 89.0 },
         /// internal model: wire temperature at which the cold angle is exactly phi0, degC
         T_phi0: Real { vr: 323, causality: Parameter, variability: Fixed, initial: Exact, start: 33.0, unit: "degC" },
-        /// internal model: wire temperature before the start time, degC
-        T_wire0: Real { vr: 324, causality: Parameter, variability: Fixed, initial: Exact, start: 23.0, unit: "degC" },
+        /// internal model: wire temperature before the start time, degC: it fills the delay line and sets the initial state
+        T_wire0: Real { vr: 324, causality: Parameter, variability: Fixed, initial: Exact, start: 23.0, unit: "degC", min: -273.15, max: 1e4 },
     }
 }
 
@@ -264,25 +265,44 @@ impl Model for PidController {
         }
     }
 
-    fn do_step(&mut self, vars: &mut PidVars, t: f64, h: f64) -> Result<(), String> {
+    fn do_step(&mut self, vars: &mut PidVars, t: f64, h: f64) -> StepResult {
         match &mut self.strategy {
             Strategy::Paper { pid, map } => {
                 let inputs = paper_inputs(map, vars);
-                vars.T_cmd = pid.advance(t, h, inputs).map_err(|e| e.to_string())?;
+                vars.T_cmd = match pid.advance(t, h, inputs) {
+                    Ok(cmd) => cmd,
+                    // Refused before any sample: the controller is still at t.
+                    Err(e @ PidError::TooManySamples { .. }) => {
+                        return Ok(StepOutcome::Discard {
+                            reached: t,
+                            why: e.to_string(),
+                        });
+                    }
+                    Err(e) => return Err(e.to_string()),
+                };
                 vars.T_ff = inputs.feedforward;
                 vars.phi_predicted = vars.phi;
             }
             Strategy::Tracking(c) => {
-                vars.T_cmd = c
-                    .advance(t, h, tracking_inputs(vars))
-                    .map_err(|e| e.to_string())?;
+                vars.T_cmd = match c.advance(t, h, tracking_inputs(vars)) {
+                    Ok(cmd) => cmd,
+                    Err(e @ TrackingError::TooManySamples { .. }) => {
+                        return Ok(StepOutcome::Discard {
+                            reached: t,
+                            why: e.to_string(),
+                        });
+                    }
+                    Err(e) => return Err(e.to_string()),
+                };
                 publish_tracking(c, vars);
             }
         }
-        Ok(())
+        Ok(StepOutcome::Ok)
     }
 
-    fn tunables_changed(&mut self, vars: &PidVars) -> Result<(), String> {
+    /// The outputs are held between samples, so new tunables act at the next sample and
+    /// there is nothing to republish.
+    fn tunables_changed(&mut self, vars: &mut PidVars) -> Result<(), String> {
         match &mut self.strategy {
             Strategy::Paper { pid, .. } => {
                 pid.set_params(pid_params(vars)).map_err(|e| e.to_string())
@@ -498,5 +518,20 @@ mod tests {
         let mut damaged = bytes.clone();
         damaged.truncate(bytes.len() - 3);
         assert!(PidController::load(&v, &mut Reader::new(&damaged)).is_err());
+    }
+
+    #[test]
+    fn a_step_with_too_many_tracking_samples_is_discarded_before_any_sample() {
+        let mut v = PidVars::start();
+        let mut c = PidController::initialize(&mut v, 0.0).expect("valid");
+        let before = v.T_cmd;
+        let out = c.do_step(&mut v, 0.0, 1000.0).expect("not an error");
+        assert!(
+            matches!(out, StepOutcome::Discard { reached, .. } if reached == 0.0),
+            "{out:?}"
+        );
+        assert_eq!(v.T_cmd, before);
+        // the instance is still at t = 0 and steps on normally
+        assert!(matches!(c.do_step(&mut v, 0.0, 0.01), Ok(StepOutcome::Ok)));
     }
 }

@@ -54,7 +54,7 @@ fn param_array(v: &PidVars) -> [f64; N_FIELDS] {
         v.T_ref,
         v.finish_fraction,
         v.H_max,
-        v.n_wires,
+        f64::from(v.n_wires),
         v.d_wire,
         v.L_wire,
         v.eps_horizontal,
@@ -122,6 +122,8 @@ pub fn tuning(v: &PidVars) -> TrackingParams {
 fn describe_tracking(e: TrackingError) -> String {
     match e {
         TrackingError::Model(p) => describe(&p),
+        // the limits are shared with the paper strategy: the same message
+        e @ TrackingError::LimitsReversed { .. } => e.to_string(),
         other => format!("strategy = 1 (tracking): {other}"),
     }
 }

@@ -39,6 +39,11 @@ pub use kinetics::Kinetics;
 pub use model::{HeatPath, InternalModel, MAX_PENDING};
 pub use schedule::{Gains, SchedulePoint, gains_at};
 
+/// Most samples one step may run (≈0.1 ms each, so ≈1 s of work; 100 s at 10 ms samples):
+/// a longer step is refused before any sample, as the PID's (`pid::MAX_SAMPLES_PER_STEP`,
+/// larger there because its sample costs 0.04 µs).
+pub const MAX_SAMPLES_PER_STEP: f64 = 1.0e4;
+
 /// A temperature jump of the delayed copy at least this big restarts the quiet time, °C.
 const EVENT_JUMP: f64 = 0.5;
 /// The measured angle counts as at rest below this rate, deg/s.
@@ -84,10 +89,15 @@ pub struct TrackingParams {
 pub enum TrackingError {
     /// a tuning value breaks its rule: (name, value, rule)
     Param(&'static str, f64, &'static str),
+    /// the command limits are reversed (same message as the PID's)
+    LimitsReversed { t_min: f64, t_max: f64 },
     /// the internal model's parameters are invalid
     Model(ParamError),
     /// an input is not finite
     BadInput(&'static str),
+    /// a step that spans more than [`MAX_SAMPLES_PER_STEP`] samples: `h` and the longest
+    /// step allowed, s (refused before any sample is taken)
+    TooManySamples { h: f64, max: f64 },
 }
 
 impl fmt::Display for TrackingError {
@@ -96,8 +106,15 @@ impl fmt::Display for TrackingError {
             TrackingError::Param(name, v, rule) => {
                 write!(f, "invalid parameter {name} = {v}: {rule}")
             }
+            TrackingError::LimitsReversed { t_min, t_max } => {
+                write!(f, "T_min ({t_min} degC) must be below T_max ({t_max} degC)")
+            }
             TrackingError::Model(e) => write!(f, "internal finger model: {e}"),
             TrackingError::BadInput(name) => write!(f, "tracking input {name} is not finite"),
+            TrackingError::TooManySamples { h, max } => write!(
+                f,
+                "step h = {h} s spans more than {MAX_SAMPLES_PER_STEP:e} tracking samples; the longest step is {max} s"
+            ),
         }
     }
 }
@@ -122,12 +139,7 @@ impl TrackingParams {
             ),
             ("T_ambient", hp.t_ambient, true, "must be finite"),
             ("T_min", self.t_min, true, "must be finite"),
-            (
-                "T_max",
-                self.t_max,
-                self.t_max > self.t_min,
-                "must exceed T_min",
-            ),
+            ("T_max", self.t_max, true, "must be finite"),
             (
                 "sample_period",
                 self.sample_period,
@@ -156,6 +168,12 @@ impl TrackingParams {
             if !ok {
                 return Err(TrackingError::Param(name, v, rule));
             }
+        }
+        if self.t_min >= self.t_max {
+            return Err(TrackingError::LimitsReversed {
+                t_min: self.t_min,
+                t_max: self.t_max,
+            });
         }
         Ok(())
     }
@@ -451,6 +469,13 @@ impl Tracking {
         }
         // as in the PID: a sample within a millionth of a step of its end belongs to the next
         let end = t + h - 1e-6 * h;
+        let due = (end - self.sample_time(self.state.next_sample)) / self.params.sample_period;
+        if due > MAX_SAMPLES_PER_STEP {
+            return Err(TrackingError::TooManySamples {
+                h,
+                max: MAX_SAMPLES_PER_STEP * self.params.sample_period,
+            });
+        }
         loop {
             let ts = self.sample_time(self.state.next_sample);
             if ts >= end {
