@@ -19,7 +19,8 @@ from slave_util import Slave  # noqa: E402
 # (FMU, what, parameters set before initialization, inputs, step inside the cap, step beyond)
 CASES = [
     ("SmaFinger", "dynamic, defaults (cap 1e6 substeps of 0.25 ms = 250 s)", {}, {"T_wire": 91.5}, 249.0, 1000.0),
-    ("SmaPid", "sample_period = 1 us (cap 1e6 samples = 1 s)", {"sample_period": 1e-6}, {"phi": 15.0}, 0.999, 10.0),
+    ("SmaPid", "paper, sample_period = 1 us (cap 1e6 samples = 1 s)", {"strategy": 0, "sample_period": 1e-6}, {"phi": 15.0}, 0.999, 10.0),
+    ("SmaPid", "tracking, defaults (cap 1e4 samples of 10 ms = 100 s)", {}, {"phi": 15.0}, 99.9, 1000.0),
     ("SmaWireThermal", "driver, tau_drive = 1 ms (cap 1e6 substeps of 5 us = 5 s)", {"tau_drive": 1e-3}, {"T_cmd": 80.0}, 4.99, 10.0),
 ]
 
@@ -29,7 +30,10 @@ def one_call(path, name, params, inputs, h, booleans=()):
     try:
         for vr_name in booleans:
             s.fmu.setBoolean([s.vr(vr_name)], [True])
-        s.initialize(**params)
+        for vr_name, value in params.items():
+            if isinstance(value, int):
+                s.fmu.setInteger([s.vr(vr_name)], [value])
+        s.initialize(**{k: v for k, v in params.items() if not isinstance(v, int)})
         s.set_real(**inputs)
         t0 = time.perf_counter()
         try:
