@@ -22,6 +22,7 @@ const T_CMD: u32 = 10;
 const T_MIN: u32 = 103;
 const T_MAX: u32 = 104;
 const SAMPLE_PERIOD: u32 = 106;
+const STRATEGY: u32 = 210;
 
 fn pid(name: &str) -> Fmu {
     let guid = CString::new(fmi2::decl::guid_str(&sma_models::pid::GUID)).unwrap();
@@ -74,6 +75,8 @@ fn clashing_limits_at_exit_are_an_error_naming_them() {
 #[test]
 fn a_step_beyond_the_sample_cap_is_discarded_at_once() {
     let fmu = pid("cap");
+    // the paper strategy's cap (the tracking strategy's, 1e4 samples, is tested in pid.rs)
+    assert_eq!(fmu.set_integer(STRATEGY, 0), fmi2OK);
     assert_eq!(fmu.set_real(SAMPLE_PERIOD, 1e-6), fmi2OK);
     fmu.init(0.0, None);
     let at_start = get_state(&fmu);
