@@ -1,0 +1,1 @@
+"""sma-sweep: robustness studies of the sma-fmu loops on dask.distributed."""

@@ -1,0 +1,82 @@
+"""The task a worker runs: a batch of samples through one reused inner loop.
+
+One loop per (bundle, thread), created on first use: the FMUs are instantiated once per
+worker thread and reset between runs. A run an FMU refuses is recorded as failed with its
+message, and the batch goes on.
+"""
+
+import math
+import threading
+import time
+
+import numpy as np
+
+from . import bundle, metrics
+from .loop_base import RunFailed
+
+_LOCAL = threading.local()
+_ALL = []  # every loop of this process, for teardown: (bundle key, loop)
+
+
+def _loop(spec):
+    loops = getattr(_LOCAL, "loops", None)
+    if loops is None:
+        loops = _LOCAL.loops = {}
+    key = (spec.bundle, spec.engine)
+    if key not in loops:
+        root = bundle.DIRS.get(spec.bundle)
+        if root is None:
+            raise RuntimeError(f"FMU bundle {spec.bundle} is not on this worker: register the "
+                               "FmuBundle plugin first")
+        if spec.engine == "container":
+            from .loop_container import ContainerLoop as Loop
+        else:
+            from .loop_fmpy import FmpyLoop as Loop
+        loops[key] = Loop(spec, root)
+        _ALL.append((spec.bundle, loops[key]))
+    return loops[key]
+
+
+def close_loops(bundle_key):
+    for key, loop in list(_ALL):
+        if key == bundle_key:
+            loop.close()
+            _ALL.remove((key, loop))
+    loops = getattr(_LOCAL, "loops", {})
+    for k in [k for k in loops if k[0] == bundle_key]:
+        del loops[k]
+
+
+def run_one(spec, loop, sample_id, values):
+    """(row dict, decimated phi or None) of one sample."""
+    row = {"sample": sample_id}
+    try:
+        phi, t_cmd = loop.run(values)
+    except RunFailed as e:
+        row.update(metrics.failed())
+        row["error"] = str(e)
+        return row, None
+    target, start = spec.final_target(values)
+    row.update(metrics.compute(phi, t_cmd, spec.step, target, start, spec.band,
+                               spec.max_settling_time, spec.max_overshoot))
+    row["error"] = None
+    return row, phi[::spec.record_every].copy()
+
+
+def run_batch(spec, batch):
+    """Runs [(sample id, values)]; returns {"rows", "trajectories", "seconds", "setup_s"}."""
+    start = time.perf_counter()
+    loop = _loop(spec)
+    fresh = loop.runs == 0
+    rows, trajectories = [], []
+    n_points = spec.n_steps // spec.record_every + 1
+    for i, (sample_id, values) in enumerate(batch):
+        t0 = time.perf_counter()
+        row, phi = run_one(spec, loop, sample_id, values)
+        if i == 0 and fresh:
+            first_run = time.perf_counter() - t0
+        rows.append(row)
+        trajectories.append(phi if phi is not None else np.full(n_points, math.nan))
+    seconds = time.perf_counter() - start
+    return {"rows": rows, "trajectories": np.array(trajectories), "seconds": seconds,
+            "first_run_s": first_run if fresh else None}

@@ -1,0 +1,120 @@
+"""The fast inner loop: the system as one fmu-manipulation-toolbox container FMU (built by
+container_fmu.py), whose runtime steps the embedded FMUs in C.
+
+The container's internal step is the study's communication step and every outer doStep is
+one internal step, so the embedded FMUs see the (t, h) sequence and the inputs of the
+reference loop (tests/cosim/container.py gives the reasons, tests/test_ssp_container.py checks
+them). This loop calls the container's FMI functions through ctypes directly, without
+fmpy's per-call wrappers: per step one fmi2DoStep and one fmi2GetReal of (phi, T_cmd).
+The instance is created once per worker thread and reused: fmi2Reset between runs; a fresh
+instance after a run that failed.
+"""
+
+import ctypes
+import os
+
+import numpy as np
+from fmpy import read_model_description
+from fmpy.fmi2 import FMU2Slave
+
+from . import fmi_log
+from .loop_base import RunFailed
+
+STATUS = ("OK", "Warning", "Discard", "Error", "Fatal", "Pending")
+# container output names (container_fmu.OUTPUTS) in recording order
+RECORDED = ("phi", "T_cmd")
+
+
+class ContainerLoop:
+    def __init__(self, spec, bundle_dir):
+        self.spec = spec
+        self.unzip_dir = os.path.join(bundle_dir, dict(spec.fmu_files)["container"])
+        self.md = read_model_description(self.unzip_dir)
+        self.vrs = {v.name: (v.valueReference, v.type) for v in self.md.modelVariables}
+        self.slave = None
+        self.runs = 0
+
+    def _open(self):
+        self.slave = FMU2Slave(guid=self.md.guid, unzipDirectory=self.unzip_dir,
+                               modelIdentifier=self.md.coSimulation.modelIdentifier,
+                               instanceName="sweep")
+        fmi_log.clear()
+        self.slave.instantiate(callbacks=fmi_log.callbacks(), loggingOn=False)
+        if not self.slave.component:
+            text = fmi_log.last_error_text()
+            self.slave = None
+            raise RunFailed(f"fmi2Instantiate of the container failed: {text}")
+        self.f = self.slave._functions
+
+    def close(self):
+        if self.slave is not None:
+            try:
+                self.f["fmi2FreeInstance"](self.slave.component)
+            finally:
+                self.slave.freeLibrary()
+        self.slave = None
+
+    def _check(self, status, call):
+        if status > 1:
+            text = fmi_log.last_error_text()
+            self.close()
+            raise RunFailed(f"{call} returned fmi2{STATUS[status] if status < len(STATUS) else status}"
+                            f"{': ' + text if text else ''}")
+
+    def _set(self, name, value):
+        vr, kind = self.vrs[name]
+        c = self.slave.component
+        ref = (ctypes.c_uint * 1)(vr)
+        if kind == "Real":
+            status = self.f["fmi2SetReal"](c, ref, 1, (ctypes.c_double * 1)(float(value)))
+            call = "fmi2SetReal"
+        elif kind == "Boolean":
+            status = self.f["fmi2SetBoolean"](c, ref, 1, (ctypes.c_int * 1)(int(bool(value))))
+            call = "fmi2SetBoolean"
+        else:
+            status = self.f["fmi2SetInteger"](c, ref, 1, (ctypes.c_int * 1)(int(value)))
+            call = "fmi2SetInteger"
+        self._check(status, f"{call}({name} = {value!r})")
+
+    def run(self, values):
+        """(phi, T_cmd) at every communication point of one run; RunFailed on an FMI error."""
+        fmi_log.clear()
+        if self.slave is None:
+            self._open()
+        else:
+            self._check(self.f["fmi2Reset"](self.slave.component), "fmi2Reset")
+        spec = self.spec
+        c = self.slave.component
+        inputs = {f"{comp}.{var}": values[f"{comp}.{var}"] for comp, var, _ in spec.varied}
+        if spec.schedule and spec.schedule[0][0] == 0:
+            inputs["pid.phi_ref"] = spec.schedule[0][1]
+        self._check(self.f["fmi2SetupExperiment"](c, 0, 0.0, 0.0, 1, spec.stop_time), "fmi2SetupExperiment")
+        for name, value in inputs.items():
+            self._set(name, value)
+        self._check(self.f["fmi2EnterInitializationMode"](c), "fmi2EnterInitializationMode")
+        for name, value in inputs.items():
+            self._set(name, value)
+        self._check(self.f["fmi2ExitInitializationMode"](c), "fmi2ExitInitializationMode")
+
+        n, h = spec.n_steps, spec.step
+        record = (ctypes.c_double * (2 * (n + 1)))()
+        refs = (ctypes.c_uint * 2)(*(self.vrs[name][0] for name in RECORDED))
+        get_real, do_step, byref = self.f["fmi2GetReal"], self.f["fmi2DoStep"], ctypes.byref
+        # byref(first, offset): a c_double pointer into `record`, as fmi2GetReal's argtypes want
+        first = ctypes.c_double.from_buffer(record)
+        self._check(get_real(c, refs, 2, record), "fmi2GetReal")
+        bounds = [k for k, _ in spec.schedule if k > 0] + [n]
+        changes = dict(spec.schedule)
+        k = 0
+        for end in bounds:
+            if k in changes and k > 0:
+                self._set("pid.phi_ref", changes[k])
+            while k < end:
+                status = do_step(c, k * h, h, 1)
+                if status > 1:
+                    self._check(status, f"fmi2DoStep(t = {k * h:.6g} s)")
+                k += 1
+                get_real(c, refs, 2, byref(first, 16 * k))
+        out = np.frombuffer(record, dtype=np.float64).reshape(n + 1, 2)
+        self.runs += 1
+        return out[:, 0].copy(), out[:, 1].copy()
