@@ -284,8 +284,7 @@ def load(path, dist=None, samples=None):
     vary = data.get("vary", {})
     if not isinstance(vary, dict):
         raise reader.error(("vary",), "vary needs a table")
-    for key, spec in _vary_entries(reader, vary):
-        component, var_name = key[1], key[2]
+    for component, var_name, key, spec in _vary_entries(reader, vary):
         var = _settable(reader, key, system, variables, component, var_name, "[vary]")
         nominal = starts.get(component, {}).get(var_name, var.start)
         try:
@@ -310,13 +309,14 @@ def load(path, dist=None, samples=None):
 
 
 def _vary_entries(reader, vary):
-    """((\"vary\", component, variable), spec) for `"comp.var" = {...}` and [vary.comp] forms."""
+    """(component, variable, key path in the file, spec) for the `"comp.var" = {...}` and
+    [vary.comp] forms."""
     for key, value in vary.items():
         if "." in key:
             component, _, var_name = key.partition(".")
             if not isinstance(value, dict):
                 raise reader.error(("vary", key), f"{key} needs a distribution table, e.g. {{ dist = \"uniform\", low = 1, high = 2 }}")
-            yield ("vary", component, var_name), value
+            yield component, var_name, ("vary", key), value
         else:
             if not isinstance(value, dict) or "dist" in value:
                 raise reader.error(("vary", key), f"vary.{key}: name a parameter as <component>.<variable>")
@@ -324,7 +324,7 @@ def _vary_entries(reader, vary):
                 if not isinstance(spec, dict):
                     raise reader.error(("vary", key, var_name),
                                        f"{key}.{var_name} needs a distribution table")
-                yield ("vary", key, var_name), spec
+                yield key, var_name, ("vary", key, var_name), spec
 
 
 def _schedule(reader, reference, varied, step, stop_time):

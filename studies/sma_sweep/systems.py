@@ -15,6 +15,8 @@ from dataclasses import dataclass
 
 START_ANGLE_DEG = 32.0
 AMBIENT_DEGC = 23.0
+# reference angle unless the study sets, varies or schedules pid.phi_ref (tests/cosim/system.py)
+PHI_REF_DEG = 10.0
 
 
 @dataclass(frozen=True)
@@ -52,7 +54,7 @@ SYSTEMS = {
             Connection("finger", "phi", "pid", "phi"),
         ),
         default_starts={
-            "pid": {},
+            "pid": {"phi_ref": PHI_REF_DEG},
             "finger": {"phi0": START_ANGLE_DEG, "T_phi0": AMBIENT_DEGC, "T_wire0": AMBIENT_DEGC},
         },
     ),
@@ -65,7 +67,7 @@ SYSTEMS = {
             Connection("finger", "phi", "pid", "phi"),
         ),
         default_starts={
-            "pid": {},
+            "pid": {"phi_ref": PHI_REF_DEG},
             "thermal": {"driver": True, "T_wire0": AMBIENT_DEGC, "T_ambient": AMBIENT_DEGC},
             "finger": {"delay": 0.0, "phi0": START_ANGLE_DEG, "T_phi0": AMBIENT_DEGC,
                        "T_wire0": AMBIENT_DEGC},

@@ -1,0 +1,20 @@
+"""Helpers of the sma-sweep tests: study files written on the fly, the installed CLI."""
+
+import os
+import subprocess
+import sys
+import textwrap
+
+
+def write_study(tmp_path, body, dist, name="study.toml"):
+    """Writes a study file whose first line sets `dist`; returns its path. The body's line N
+    is the file's line N + 1."""
+    path = tmp_path / name
+    path.write_text(f'dist = "{dist}"\n' + textwrap.dedent(body).lstrip("\n"))
+    return path
+
+
+def cli(*args, timeout=300):
+    """Runs the installed `sma-sweep` console script; returns the CompletedProcess."""
+    exe = os.path.join(os.path.dirname(sys.executable), "sma-sweep")
+    return subprocess.run([exe, *map(str, args)], capture_output=True, text=True, timeout=timeout)

@@ -1,0 +1,204 @@
+"""sma-sweep studies on dask.distributed: the inner loops equal the reference fmpy loop bit for
+bit; results.parquet does not depend on the number of workers, on a scheduler and workers in
+separate processes, or on a worker killed mid-study; an FMU's fmi2Error fails its run only.
+
+Every FMU runs in dask worker processes: the test process's FMI logger belongs to the other
+FMU tests (tests/slave_util.py, sma_sweep/fmi_log.py)."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from cosim import fmpy_master, system
+from cosim.closed_loop import closed_loop, overshoot, settling_time
+from sma_sweep import execute, output, study
+from sweep_util import cli, write_study
+
+# 4 draws x 2 grid points of a 10 s two-FMU loop: some runs settle in time, some do not
+SMALL = """
+system = "two_fmu"
+samples = 4
+seed = 11
+stop_time = 10.0
+record_interval = 0.1
+
+[vary]
+"finger.A_s" = { dist = "uniform", delta = 2.0 }
+"finger.E_M" = { dist = "uniform", rel_delta = 0.1 }
+"finger.delay" = { dist = "uniform", low = 0.3, high = 0.5 }
+"pid.phi_ref" = { dist = "grid", values = [10.0, 15.0] }
+"""
+
+
+def run_study(path, out, *args):
+    proc = cli("run", path, "--out", out, "--quiet", *args)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    return (out / output.RESULTS).read_bytes()
+
+
+@pytest.fixture(scope="module")
+def small(dist, tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("sweep_small")
+    path = write_study(tmp, SMALL, dist)
+    return path, run_study(path, tmp / "one", "--workers", "1"), tmp
+
+
+@pytest.mark.parametrize("engine", ["container", "fmpy"])
+def test_inner_loop_equals_the_fmpy_master_loop_bit_for_bit(dist, tmp_path, engine):
+    # full 20 s at 1 ms, every step recorded; the second and third runs reuse reset instances
+    path = write_study(tmp_path, f"""
+        system = "two_fmu"
+        engine = "{engine}"
+        samples = 3
+        seed = 2
+        record_interval = 0.001
+        [vary]
+        "finger.A_f" = {{ dist = "uniform", delta = 2.0 }}
+        "finger.delay" = {{ dist = "uniform", low = 0.3, high = 0.5 }}
+        "pid.phi_ref" = {{ dist = "list", values = [5.0, 10.0, 15.0] }}
+        """, dist)
+    s = study.load(path)
+    outcome = execute.run(s, workers=1, progress=False)
+    for sample in outcome.samples:
+        v = sample.values
+        ref = closed_loop(str(dist), v["pid.phi_ref"], 20.0, 1e-3,
+                          finger_start={"A_f": v["finger.A_f"], "delay": v["finger.delay"]})
+        assert np.array_equal(outcome.trajectories[sample.id], ref["finger.phi"])
+        row = outcome.rows[sample.id]
+        expected = settling_time(ref, v["pid.phi_ref"])
+        assert row["settling_time"] == (expected if expected is not None else pytest.approx(np.nan, nan_ok=True))
+        assert row["overshoot"] == overshoot(ref, v["pid.phi_ref"])
+        assert row["max_T_cmd"] == ref["pid.T_cmd"].max()
+        assert row["final_error"] == ref["finger.phi"][-1] - v["pid.phi_ref"]
+
+
+def test_three_fmu_container_loop_equals_fmpy_master(dist, tmp_path):
+    path = write_study(tmp_path, """
+        system = "three_fmu"
+        samples = 2
+        seed = 4
+        stop_time = 5.0
+        record_interval = 0.001
+        [vary]
+        "thermal.h_conv" = { dist = "uniform", low = 120.0, high = 150.0 }
+        """, dist)
+    s = study.load(path)
+    outcome = execute.run(s, workers=1, progress=False)
+    for sample in outcome.samples:
+        components = system.components(str(dist))
+        next(c for c in components if c.name == "thermal").start_values["h_conv"] = sample.values["thermal.h_conv"]
+        ref = fmpy_master.simulate(components, system.CONNECTIONS, 5.0, 1e-3, [("finger", "phi")])
+        assert np.array_equal(outcome.trajectories[sample.id], ref["finger.phi"])
+
+
+def test_two_workers_write_the_same_results_as_one(small):
+    path, one, tmp = small
+    two = run_study(path, tmp / "two", "--workers", "2", "--batch-size", "1")
+    assert two == one
+    df = pd.read_parquet(tmp / "one" / output.RESULTS)
+    assert list(df["sample"]) == list(range(8))
+    assert list(df.columns[:7]) == ["sample", "draw", "grid", "finger.A_s", "finger.E_M", "finger.delay", "pid.phi_ref"]
+    assert df["error"].isna().all() and df["success"].any() and not df["success"].all()
+    for name in ("success_by_parameter.png", "envelope.png", "success_map.png"):
+        assert (tmp / "one" / name).stat().st_size > 10_000
+
+
+def _wait_for(path, seconds=60):
+    deadline = time.time() + seconds
+    while not os.path.exists(path):
+        if time.time() > deadline:
+            raise TimeoutError(f"{path} did not appear")
+        time.sleep(0.2)
+
+
+def test_scheduler_and_two_worker_processes_on_loopback(small):
+    path, one, tmp = small
+    dask = os.path.join(os.path.dirname(sys.executable), "dask")
+    scheduler_file = tmp / "scheduler.json"
+    procs = [subprocess.Popen([dask, "scheduler", "--host", "127.0.0.1", "--port", "0",
+                               "--no-dashboard", "--scheduler-file", str(scheduler_file)],
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
+    try:
+        _wait_for(scheduler_file)
+        import json
+
+        address = json.loads(scheduler_file.read_text())["address"]
+        assert address.startswith("tcp://127.0.0.1:")
+        for _ in range(2):
+            procs.append(subprocess.Popen([dask, "worker", address, "--nthreads", "1", "--host", "127.0.0.1",
+                                           "--no-dashboard", "--local-directory", str(tmp / "workers")],
+                                          stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+        from distributed import Client
+
+        with Client(address) as client:
+            client.wait_for_workers(2, timeout=60)
+        remote = run_study(path, tmp / "remote", "--scheduler", address, "--batch-size", "1")
+        assert remote == one
+        summary = output.read(tmp / "remote")[1]
+        assert summary["timing"]["workers"] == 2
+    finally:
+        for p in reversed(procs):
+            p.terminate()
+        for p in procs:
+            p.wait(timeout=30)
+
+
+def test_a_worker_killed_mid_study_loses_and_doubles_nothing(small):
+    path, one, tmp = small
+    s = study.load(path)
+    killed = {}
+
+    def kill_one(client, n_done):
+        if killed:
+            return
+        processing = client.processing()
+        pids = client.run(os.getpid)
+        busy = [w for w, keys in processing.items() if keys]
+        if not busy:
+            return
+        victim = busy[0]
+        killed["pid"] = pids[victim]
+        killed["tasks"] = len(processing[victim])
+        os.kill(pids[victim], signal.SIGKILL)
+
+    outcome = execute.run(s, workers=2, progress=False, batch_size=1, on_batch_done=kill_one)
+    assert killed and killed["tasks"] >= 1, "a worker died with tasks in hand"
+    output.write(s, outcome, tmp / "killed")
+    assert (tmp / "killed" / output.RESULTS).read_bytes() == one
+
+
+def test_an_fmu_error_fails_its_run_and_the_study_goes_on(dist, tmp_path):
+    # zeta has min = 0: a negative draw is refused by SmaFinger's fmi2SetReal (fmi2Error)
+    path = write_study(tmp_path, """
+        system = "two_fmu"
+        samples = 6
+        seed = 1
+        stop_time = 2.0
+        [vary]
+        "finger.zeta" = { dist = "uniform", low = -1.0, high = 2.0 }
+        """, dist)
+    out = tmp_path / "out"
+    run_study(path, out, "--workers", "1")
+    df = pd.read_parquet(out / output.RESULTS)
+    bad = df[df["finger.zeta"] < 0]
+    good = df[df["finger.zeta"] >= 0]
+    assert len(bad) and len(good)
+    assert bad["error"].str.contains("fmi2SetReal").all()
+    assert bad["error"].str.contains("zeta").all() and bad["error"].str.contains("below min").all()
+    assert bad["final_error"].isna().all() and not bad["success"].any()
+    assert good["error"].isna().all() and good["max_T_cmd"].notna().all()
+
+
+def test_plot_redraws_from_the_output_folder(small):
+    _, _, tmp = small
+    for name in ("envelope.png", "success_map.png"):
+        (tmp / "one" / name).unlink()
+    proc = cli("plot", tmp / "one")
+    assert proc.returncode == 0, proc.stderr
+    assert (tmp / "one" / "envelope.png").exists() and (tmp / "one" / "success_map.png").exists()

@@ -1,0 +1,158 @@
+"""sma-sweep study files: every bad input is one error naming its line, before any run; the
+sample design is deterministic. Reads model descriptions only; runs no FMU."""
+
+import math
+import re
+
+import numpy as np
+import pytest
+
+from sma_sweep import design, study
+from sweep_util import cli, write_study
+
+GOOD = """
+system = "two_fmu"
+samples = 20
+seed = 5
+stop_time = 2.0
+
+[start.finger]
+phi0 = 32.0
+
+[vary]
+"finger.A_s" = { dist = "uniform", delta = 2.0 }
+"finger.E_A" = { dist = "uniform", rel_delta = 0.1 }
+"finger.delay" = { dist = "truncnormal", mean = 0.4, sd = 0.1, low = 0.3, high = 0.5 }
+"finger.zeta" = { dist = "normal", sd = 0.1 }
+"pid.feedforward" = { dist = "list", values = [true, false], weights = [3, 1] }
+"pid.phi_ref" = { dist = "grid", values = [10.0, 20.0] }
+"pid.T_filter" = { dist = "grid", values = [0.05, 0.1, 0.2] }
+"""
+
+
+def load(tmp_path, dist, body, **kw):
+    return study.load(write_study(tmp_path, body, dist), **kw)
+
+
+def error_of(tmp_path, dist, body):
+    with pytest.raises(study.StudyError) as e:
+        load(tmp_path, dist, body)
+    return str(e.value)
+
+
+def test_a_good_study_loads_with_every_distribution(tmp_path, dist):
+    s = load(tmp_path, dist, GOOD)
+    assert [p.dist.kind for p in s.varied] == ["uniform", "uniform", "truncnormal", "normal", "list", "grid", "grid"]
+    a_s = s.param("finger.A_s").dist
+    assert (a_s.low, a_s.high) == (63.5, 67.5), "delta is taken around the FMU's start 65.5"
+    e_a = s.param("finger.E_A").dist
+    assert (e_a.low, e_a.high) == pytest.approx((0.9 * 69e9, 1.1 * 69e9))
+    assert s.param("finger.zeta").dist.mean == 1.5, "normal without mean: the nominal value"
+
+
+def test_samples_are_draws_times_grid_and_deterministic(tmp_path, dist):
+    s = load(tmp_path, dist, GOOD)
+    first, again = design.samples(s), design.samples(s)
+    assert len(first) == 20 * 2 * 3
+    assert [x.values for x in first] == [x.values for x in again]
+    assert [x.id for x in first] == list(range(len(first)))
+    # every draw meets every grid point with the same plant
+    by_draw = [x for x in first if x.draw == 4]
+    assert {(x.values["pid.phi_ref"], x.values["pid.T_filter"]) for x in by_draw} == \
+        {(r, f) for r in (10.0, 20.0) for f in (0.05, 0.1, 0.2)}
+    assert len({x.values["finger.A_s"] for x in by_draw}) == 1
+    delay = np.array([x.values["finger.delay"] for x in first])
+    assert delay.min() >= 0.3 and delay.max() <= 0.5
+    a_s = np.array([x.values["finger.A_s"] for x in first])
+    assert a_s.min() >= 63.5 and a_s.max() <= 67.5 and a_s.std() > 0.5
+    assert {x.values["pid.feedforward"] for x in first} == {True, False}
+    assert all(type(x.values["pid.feedforward"]) is bool for x in first)
+    s.seed = 6
+    assert [x.values for x in design.samples(s)] != [x.values for x in first]
+
+
+def test_samples_override_keeps_the_first_draws(tmp_path, dist):
+    s = load(tmp_path, dist, GOOD, samples=5)
+    t = load(tmp_path, dist, GOOD)
+    assert len(design.samples(s)) == 5 * 6
+    assert [x.values for x in design.samples(s)] == [x.values for x in design.samples(t)[:30]]
+
+
+def test_truncated_normal_follows_its_density(tmp_path, dist):
+    s = load(tmp_path, dist, GOOD, samples=4000)
+    delay = np.array([x.values["finger.delay"] for x in design.samples(s) if x.grid == 0])
+    # N(0.4, 0.1) cut to [0.3, 0.5]: mean 0.4, P(|x - 0.4| < 0.05) = 0.3829 / 0.6827
+    assert abs(delay.mean() - 0.4) < 0.005
+    assert abs(np.mean(np.abs(delay - 0.4) < 0.05) - 0.3829 / 0.6827) < 0.03
+
+
+BAD = [
+    # (body, line, what the message must say)
+    ('samples = 3\n[vary]\n"finger.A_x" = { dist = "uniform", low = 1.0, high = 2.0 }\n',
+     4, r"unknown parameter finger\.A_x"),
+    ('[vary]\n"hand.A_s" = { dist = "uniform", low = 1.0, high = 2.0 }\n', 3, r"unknown component 'hand'"),
+    ('[start.finger]\nphi0 = 30.0\nT_phi0 = "warm"\n', 4, r"T_phi0 is a Real: needs a finite number"),
+    ('[vary]\n"pid.feedforward" = { dist = "uniform", low = 0.0, high = 1.0 }\n', 3,
+     r"wrong type: a uniform distribution needs a Real variable"),
+    ('[vary]\n"pid.feedforward" = { dist = "grid", values = [1, 0] }\n', 3, r"does not fit a Boolean"),
+    ('[vary]\n\n"finger.delay" = { dist = "uniform", low = 0.5, high = 0.3 }\n', 4,
+     r"impossible distribution: low \(0\.5\) must be below high"),
+    ('[vary]\n"finger.zeta" = { dist = "normal", mean = 1.0, sd = -0.1 }\n', 3, r"sd must be > 0"),
+    ('[vary]\n"finger.zeta" = { dist = "truncnormal", mean = 1.0, sd = 0.01, low = 5.0, high = 6.0 }\n', 3,
+     r"holds no probability"),
+    ('[vary]\n"finger.delay" = { dist = "uniform", low = -2.0, high = -1.0 }\n', 3, r"wholly outside"),
+    ('[vary]\n"pid.phi_ref" = { dist = "list", values = [] }\n', 3, r"non-empty list"),
+    ('[vary]\n"pid.phi_ref" = { dist = "list", values = [10.0, 20.0], weights = [1] }\n', 3, r"weights"),
+    ('[vary]\n"pid.phi_ref" = { dist = "gamma", shape = 2 }\n', 3, r"unknown distribution 'gamma'"),
+    ('[vary.finger]\nA_s = { dist = "uniform", low = 60.0, hihg = 70.0 }\n', 3, r"unknown key 'hihg'"),
+    ('[start.pid]\nphi = 3.0\n', 3, r"pid\.phi is an input the loop connects"),
+    ('[start.finger]\nphi = 3.0\n', 3, r"finger\.phi is a output variable"),
+    ('stop_time = 2.0005\nstep = 0.001\n', 2, r"not a whole number of communication steps"),
+    ('samples = 0\n', 2, r"samples must be > 0"),
+    ('samples = 2.5\n', 2, r"samples needs a whole number"),
+    ('sistem = "two_fmu"\n', 2, r"unknown key 'sistem'"),
+    ('system = "four_fmu"\n', 2, r"unknown system 'four_fmu'"),
+    ('[reference]\nschedule = [[0.0, 10.0], [0.0, 20.0]]\n', 3, r"schedule times must increase"),
+    ('[plots]\nmap = ["finger.A_s", "finger.delay"]\n', 3, r"not varied"),
+]
+
+
+@pytest.mark.parametrize("body,line,message", BAD, ids=[b[2][:30] for b in BAD])
+def test_bad_input_is_one_error_at_its_line(tmp_path, dist, body, line, message):
+    text = error_of(tmp_path, dist, body)
+    assert re.search(rf"study\.toml:{line}: ", text), text
+    assert re.search(message, text), text
+    assert "\n" not in text
+
+
+def test_missing_fmu_names_the_dist_line(tmp_path):
+    path = tmp_path / "study.toml"
+    path.write_text('system = "three_fmu"\n\ndist = "no/such/folder"\n')
+    with pytest.raises(study.StudyError) as e:
+        study.load(path)
+    assert re.search(r"study\.toml:3: missing FMU: no/such/folder/SmaPid\.fmu", str(e.value)), str(e.value)
+
+
+def test_cli_reports_a_bad_study_before_any_run(tmp_path, dist):
+    path = write_study(tmp_path, '[vary]\n"finger.A_x" = { dist = "uniform", low = 1.0, high = 2.0 }\n', dist)
+    out = tmp_path / "out"
+    proc = cli("run", path, "--out", out, "--workers", "1")
+    assert proc.returncode == 2
+    lines = [x for x in proc.stderr.splitlines() if x.strip()]
+    assert lines == [f"error: {path}:3: unknown parameter finger.A_x in [vary]: SmaFinger.fmu has no variable 'A_x'"]
+    assert not out.exists(), "nothing ran, nothing was written"
+
+
+def test_settling_metrics_follow_the_closed_loop_definitions():
+    from sma_sweep import metrics
+
+    phi = np.array([32.0, 20.0, 12.0, 9.0, 9.8, 10.2, 10.1])
+    m = metrics.compute(phi, np.array([30.0, 80.0, 70.0, 60.0, 65.0, 66.0, 66.0]), 0.5, 10.0, 0, 0.5)
+    assert m["settling_time"] == 2.0  # last outside the band at index 3 (9.0): from t = 2.0 on
+    assert m["overshoot"] == pytest.approx(1.0)
+    assert m["final_error"] == pytest.approx(0.1)
+    assert m["max_T_cmd"] == 80.0 and m["success"]
+    m = metrics.compute(phi[:4], phi[:4], 0.5, 10.0, 0, 0.5)
+    assert math.isnan(m["settling_time"]) and not m["success"]
+    m = metrics.compute(phi, phi, 0.5, 10.0, 0, 0.5, max_overshoot=0.5)
+    assert not m["success"]
