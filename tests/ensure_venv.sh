@@ -13,9 +13,10 @@ pick_python() {
   command -v python3.11 || command -v python3
 }
 
-# The stamp records the requirements and the interpreter the venv was built from.
+# The stamp records the requirements (with studies/pyproject.toml, the pinned dependencies of
+# the `-e ./studies` line) and the interpreter the venv was built from.
 requirements_stamp() {
-  { sha256sum "$REQUIREMENTS"; "$VENV/bin/python" --version; } | sha256sum | cut -d' ' -f1
+  { sha256sum "$REQUIREMENTS" studies/pyproject.toml; "$VENV/bin/python" --version; } | sha256sum | cut -d' ' -f1
 }
 
 ensure_venv() {

@@ -3,6 +3,7 @@ sample design is deterministic. Reads model descriptions only; runs no FMU."""
 
 import math
 import re
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -156,3 +157,21 @@ def test_settling_metrics_follow_the_closed_loop_definitions():
     assert math.isnan(m["settling_time"]) and not m["success"]
     m = metrics.compute(phi, phi, 0.5, 10.0, 0, 0.5, max_overshoot=0.5)
     assert not m["success"]
+
+
+def test_the_shipped_robustness_study_is_valid_apart_from_strategy(tmp_path, dist):
+    # `pid.strategy` arrives with the tracking lane's SmaPid; everything else must load now
+    text = (Path(__file__).parent.parent / "studies" / "robustness.toml").read_text()
+    lines = text.splitlines()
+    strategy = [i for i, line in enumerate(lines) if line.startswith('"pid.strategy"')]
+    assert len(strategy) == 1
+    path = tmp_path / "robustness.toml"
+    path.write_text("\n".join(lines[:strategy[0]] + lines[strategy[0] + 1:]) + "\n")
+    s = study.load(path, dist=str(dist))
+    assert s.samples == 1000 and s.system.name == "two_fmu" and s.stop_time == 20.0
+    assert {p.name: p.dist.kind for p in s.varied} == {
+        **{f"finger.{n}": "uniform" for n in ("A_s", "A_f", "M_s", "M_f", "E_A", "E_M", "delay")},
+        "pid.phi_ref": "grid"}
+    assert (s.param("finger.M_f").dist.low, s.param("finger.M_f").dist.high) == (23.0, 27.0)
+    assert s.param("finger.E_M").dist.high == pytest.approx(33e9)
+    assert s.param("finger.delay").dist.low == 0.3 and s.plot_map == ("finger.A_s", "finger.delay")
