@@ -175,3 +175,21 @@ def test_the_shipped_robustness_study_is_valid_apart_from_strategy(tmp_path, dis
     assert (s.param("finger.M_f").dist.low, s.param("finger.M_f").dist.high) == (23.0, 27.0)
     assert s.param("finger.E_M").dist.high == pytest.approx(33e9)
     assert s.param("finger.delay").dist.low == 0.3 and s.plot_map == ("finger.A_s", "finger.delay")
+
+
+def test_what_travels_to_the_workers_is_plain_data(tmp_path, dist):
+    import pickle
+
+    from sma_sweep import bundle, execute, runspec
+
+    s = load(tmp_path, dist, GOOD.replace('system = "two_fmu"', 'system = "two_fmu"\nengine = "fmpy"'))
+    files = execute.fmu_files(s)
+    assert set(files) == {"pid.fmu", "finger.fmu"} and all(isinstance(b, bytes) for b in files.values())
+    spec = runspec.make(s, "fmpy", bundle.key_of(files))
+    assert pickle.loads(pickle.dumps(spec)) == spec
+    plugin = pickle.loads(pickle.dumps(bundle.FmuBundle(files)))
+    assert vars(plugin) == {"files": files, "key": bundle.key_of(files), "name": f"sma-sweep-{bundle.key_of(files)}"}
+    # the bundle is what the workers unzip: each FMU into its own folder
+    root = bundle.unzip_all(files, str(tmp_path / "worker"))
+    assert (tmp_path / "worker" / "finger.fmu" / "modelDescription.xml").is_file()
+    assert root == str(tmp_path / "worker")

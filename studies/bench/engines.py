@@ -11,7 +11,7 @@ Part 2, a study of --samples draws on a LocalCluster of 1 worker, then of 2 work
 Prints Markdown tables ready to paste. The machine may be shared: the figures of one
 invocation are comparable with each other, not with another day's.
 
-    .venv/bin/python studies/bench/engines.py [--dist dist] [--runs 5] [--samples 24]
+    .venv/bin/python studies/bench/engines.py [--dist dist] [--runs 5] [--samples 48] [--rounds 2]
 """
 
 import argparse
@@ -51,13 +51,17 @@ def load(tmp, dist, engine, samples):
     return study.load(path)
 
 
-def timed(fn, runs):
-    times, result = [], None
+def interleaved(engines, runs):
+    """Wall time of every run, {name: [s]}: round r runs each engine once, so load changes on
+    a shared machine hit every engine alike; and the last result of each."""
+    times = {name: [] for name in engines}
+    results = {}
     for _ in range(runs):
-        t0 = time.perf_counter()
-        result = fn()
-        times.append(time.perf_counter() - t0)
-    return times, result
+        for name, fn in engines.items():
+            t0 = time.perf_counter()
+            results[name] = fn()
+            times[name].append(time.perf_counter() - t0)
+    return times, results
 
 
 def per_run_table(dist, runs, tmp):
@@ -72,25 +76,12 @@ def per_run_table(dist, runs, tmp):
     connections = [Connection("pid", "T_cmd", "finger", "T_wire"), Connection("finger", "phi", "pid", "phi")]
     record = [("finger", "phi"), ("pid", "T_cmd")]
 
-    rows = []
-    t, ref = timed(lambda: closed_loop(dist, PHI_REF, 20.0, 1e-3, finger_start={"A_s": A_S, "delay": DELAY}), runs)
-    reference = ref["finger.phi"]
-    rows.append(("fmpy_master (reference)", t, None, reference))
-    t, r = timed(lambda: libcosim_master.simulate(components, connections, 20.0, 1e-3, record), runs)
-    rows.append(("libcosim_master", t, None, r["finger.phi"]))
-    t, r = timed(lambda: ecos_master.simulate(components, connections, 20.0, 1e-3, record), runs)
-    rows.append(("ecos_master", t, None, r["finger.phi"]))
-
     values = {"finger.A_s": A_S, "finger.delay": DELAY}
     s = load(tmp, dist, "container", 1)
-    data = container_fmu.build(s)
     fmu = os.path.join(tmp, "container.fmu")
     with open(fmu, "wb") as f:
-        f.write(data)
-    t, r = timed(lambda: simulate_fmu(fmu, stop_time=20.0, output_interval=1e-3, output=["phi"],
-                                      start_values={"finger.A_s": A_S, "finger.delay": DELAY}), runs)
-    rows.append(("container + simulate_fmu", t, None, r["phi"]))
-
+        f.write(container_fmu.build(s))
+    loops, first = {}, {}
     for engine in ("fmpy", "container"):
         s = load(tmp, dist, engine, 1)
         files = execute.fmu_files(s)
@@ -100,54 +91,77 @@ def per_run_table(dist, runs, tmp):
             from sma_sweep.loop_container import ContainerLoop as Loop
         else:
             from sma_sweep.loop_fmpy import FmpyLoop as Loop
-        loop = Loop(spec, root)
+        loops[engine] = Loop(spec, root)
         t0 = time.perf_counter()
-        phi, _ = loop.run(values)
-        first = time.perf_counter() - t0
-        t, (phi, _) = timed(lambda: loop.run(values), runs)
-        loop.close()
-        rows.append((f"sweep {engine} (reused instances)", t, first, phi))
+        loops[engine].run(values)
+        first[engine] = time.perf_counter() - t0
 
-    base = statistics.median(rows[0][1])
-    print(f"Per run, two-FMU loop 20 s at 1 ms, median of {runs} runs (one process, side by side):\n")
-    print("| engine | s per run | runs/s per core | vs fmpy_master | first run (set-up included) | max abs(phi - reference) |")
+    engines = {
+        "fmpy_master (reference)": lambda: closed_loop(dist, PHI_REF, 20.0, 1e-3,
+                                                       finger_start={"A_s": A_S, "delay": DELAY})["finger.phi"],
+        "libcosim_master": lambda: libcosim_master.simulate(components, connections, 20.0, 1e-3, record)["finger.phi"],
+        "ecos_master": lambda: ecos_master.simulate(components, connections, 20.0, 1e-3, record)["finger.phi"],
+        "container + simulate_fmu": lambda: simulate_fmu(
+            fmu, stop_time=20.0, output_interval=1e-3, output=["phi"],
+            start_values={"finger.A_s": A_S, "finger.delay": DELAY})["phi"],
+        "sweep fmpy (reused instances)": lambda: loops["fmpy"].run(values)[0],
+        "sweep container (reused instances)": lambda: loops["container"].run(values)[0],
+    }
+    times, results = interleaved(engines, runs)
+    for loop in loops.values():
+        loop.close()
+    reference = results["fmpy_master (reference)"]
+    base_name = "fmpy_master (reference)"
+    base = statistics.median(times[base_name])
+    print(f"Per run, two-FMU loop 20 s at 1 ms, {runs} interleaved rounds (one process, side by side):\n")
+    print("| engine | median s per run | runs/s per core | speed-up vs fmpy_master (median of rounds) "
+          "| first run (set-up included) | max abs(phi - reference), deg |")
     print("|---|---:|---:|---:|---:|---:|")
-    for name, t, first, phi in rows:
+    for name, t in times.items():
         med = statistics.median(t)
-        diff = float(np.max(np.abs(np.asarray(phi) - reference))) if len(phi) == len(reference) else float("nan")
-        first_txt = f"{first:.3f} s" if first is not None else "(every run fresh)"
-        print(f"| {name} | {med:.3f} | {1 / med:.1f} | {base / med:.1f}x | {first_txt} | {diff:.3g} |")
+        ratio = statistics.median(b / x for b, x in zip(times[base_name], t))
+        phi = np.asarray(results[name])
+        diff = float(np.max(np.abs(phi - reference))) if len(phi) == len(reference) else float("nan")
+        engine = name.split()[1] if name.startswith("sweep") else None
+        first_txt = f"{first[engine]:.3f} s" if engine in first else "(every run fresh)"
+        print(f"| {name} | {med:.3f} | {1 / med:.1f} | {ratio:.1f}x | {first_txt} | {diff:.3g} |")
     return base
 
 
-def scaling(dist, samples, tmp, base):
+def scaling(dist, samples, tmp, base, rounds):
     s = load(tmp, dist, "container", samples)
-    results = {}
-    for workers in (1, 2):
-        outcome = execute.run(s, workers=workers, progress=False)
-        results[workers] = outcome.timing
-    one, two = results[1]["samples_per_s"], results[2]["samples_per_s"]
-    print(f"\nStudy of {samples} samples, container engine, LocalCluster (measured one after the other):\n")
-    print("| workers | samples/s | per run on a worker | set-up: ship + unzip | first run extra (instantiate) |")
-    print("|---:|---:|---:|---:|---:|")
-    for w, t in results.items():
-        extra = t["instantiate_extra_s"]
-        print(f"| {w} | {t['samples_per_s']:.2f} | {t['per_run_s'] * 1e3:.1f} ms | {t['ship_and_unzip_s']:.2f} s | "
-              f"{extra * 1e3:.1f} ms |" if extra is not None else "|")
-    print(f"\n2 workers / 1 worker: {two / one:.2f}x; 1 worker vs one fmpy_master loop per core: "
-          f"{one * base:.1f}x (fmpy_master {1 / base:.2f} runs/s)")
+    results = {1: [], 2: []}
+    for _ in range(rounds):
+        for workers in (1, 2):
+            results[workers].append(execute.run(s, workers=workers, progress=False).timing)
+    print(f"\nStudy of {samples} samples, container engine, LocalCluster, {rounds} interleaved rounds "
+          "(samples/s over the simulation phase, after the FMUs reached the workers):\n")
+    print("| workers | samples/s per round | per run on a worker | ship + unzip the FMU | first run extra (instantiate) |")
+    print("|---:|---|---:|---:|---:|")
+    for w, ts in results.items():
+        rates = ", ".join(f"{t['samples_per_s']:.2f}" for t in ts)
+        per_run = statistics.median(t["per_run_s"] for t in ts)
+        ship = statistics.median(t["ship_and_unzip_s"] for t in ts)
+        extra = [t["instantiate_extra_s"] for t in ts if t["instantiate_extra_s"] is not None]
+        extra_txt = f"{statistics.median(extra) * 1e3:.1f} ms" if extra else "-"
+        print(f"| {w} | {rates} | {per_run * 1e3:.1f} ms | {ship:.2f} s | {extra_txt} |")
+    ratios = [b["samples_per_s"] / a["samples_per_s"] for a, b in zip(results[1], results[2])]
+    one = statistics.median(t["samples_per_s"] for t in results[1])
+    print(f"\n2 workers / 1 worker per round: {', '.join(f'{r:.2f}x' for r in ratios)}; 1 worker against "
+          f"one fmpy_master loop per core: {one * base:.1f}x (fmpy_master {1 / base:.2f} runs/s)")
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--dist", default="dist")
     parser.add_argument("--runs", type=int, default=5, help="runs per engine in part 1")
-    parser.add_argument("--samples", type=int, default=24, help="samples of the study in part 2")
+    parser.add_argument("--samples", type=int, default=48, help="samples of the study in part 2")
+    parser.add_argument("--rounds", type=int, default=2, help="1-then-2-worker rounds in part 2")
     args = parser.parse_args()
     print(f"machine: {execute.cores()} cores, load average {os.getloadavg()[0]:.1f} at the start\n")
     with tempfile.TemporaryDirectory(prefix="sma-sweep-bench-") as tmp:
         base = per_run_table(args.dist, args.runs, tmp)
-        scaling(args.dist, args.samples, tmp, base)
+        scaling(args.dist, args.samples, tmp, base, args.rounds)
     print(f"\nload average {os.getloadavg()[0]:.1f} at the end")
 
 
