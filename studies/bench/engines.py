@@ -128,7 +128,7 @@ def per_run_table(dist, runs, tmp):
     return base
 
 
-def scaling(dist, samples, tmp, base, rounds):
+def scaling(dist, samples, tmp, rounds):
     s = load(tmp, dist, "container", samples)
     results = {1: [], 2: []}
     for _ in range(rounds):
@@ -146,9 +146,7 @@ def scaling(dist, samples, tmp, base, rounds):
         extra_txt = f"{statistics.median(extra) * 1e3:.1f} ms" if extra else "-"
         print(f"| {w} | {rates} | {per_run * 1e3:.1f} ms | {ship:.2f} s | {extra_txt} |")
     ratios = [b["samples_per_s"] / a["samples_per_s"] for a, b in zip(results[1], results[2])]
-    one = statistics.median(t["samples_per_s"] for t in results[1])
-    print(f"\n2 workers / 1 worker per round: {', '.join(f'{r:.2f}x' for r in ratios)}; 1 worker against "
-          f"one fmpy_master loop per core: {one * base:.1f}x (fmpy_master {1 / base:.2f} runs/s)")
+    print(f"\n2 workers / 1 worker per round: {', '.join(f'{r:.2f}x' for r in ratios)}")
 
 
 def main():
@@ -160,8 +158,8 @@ def main():
     args = parser.parse_args()
     print(f"machine: {execute.cores()} cores, load average {os.getloadavg()[0]:.1f} at the start\n")
     with tempfile.TemporaryDirectory(prefix="sma-sweep-bench-") as tmp:
-        base = per_run_table(args.dist, args.runs, tmp)
-        scaling(args.dist, args.samples, tmp, base, args.rounds)
+        per_run_table(args.dist, args.runs, tmp)
+        scaling(args.dist, args.samples, tmp, args.rounds)
     print(f"\nload average {os.getloadavg()[0]:.1f} at the end")
 
 
