@@ -108,6 +108,7 @@ def per_run_table(dist, runs, tmp):
         "sweep container (reused instances)": lambda: loops["container"].run(values)[0],
     }
     times, results = interleaved(engines, runs)
+    c_loop = [container_c_loop(loops["container"]) for _ in range(runs)]
     for loop in loops.values():
         loop.close()
     reference = results["fmpy_master (reference)"]
@@ -125,7 +126,24 @@ def per_run_table(dist, runs, tmp):
         engine = name.split()[1] if name.startswith("sweep") else None
         first_txt = f"{first[engine]:.3f} s" if engine in first else "(every run fresh)"
         print(f"| {name} | {med:.3f} | {1 / med:.1f} | {ratio:.1f}x | {first_txt} | {diff:.3g} |")
+    print(f"\nThe container's own C loop, one fmi2DoStep(0, 20 s) = 20000 internal steps, nothing "
+          f"recorded: median {statistics.median(c_loop) * 1e3:.1f} ms of {runs}")
     return base
+
+
+def container_c_loop(loop):
+    """Seconds for one doStep over the whole run on the reused container: the part of a run
+    that Python's per-step calls do not add."""
+    f, c = loop.f, loop.slave.component
+    f["fmi2Reset"](c)
+    f["fmi2SetupExperiment"](c, 0, 0.0, 0.0, 1, 20.0)
+    f["fmi2EnterInitializationMode"](c)
+    f["fmi2ExitInitializationMode"](c)
+    t0 = time.perf_counter()
+    status = f["fmi2DoStep"](c, 0.0, 20.0, 1)
+    elapsed = time.perf_counter() - t0
+    assert status == 0, status
+    return elapsed
 
 
 def scaling(dist, samples, tmp, rounds):

@@ -28,12 +28,18 @@ def _label(point):
     return ", ".join(f"{k} = {v:g}" if isinstance(v, float) else f"{k} = {v}" for k, v in point.items()) or "all runs"
 
 
+def _bins(n, most):
+    """Bins per axis for n points: about 10 points per bin, between 2 and `most`."""
+    return int(np.clip(round(n / 10), 2, most))
+
+
 def _binned(x, ok, bins):
+    """Bin centres and success rates of the non-empty bins."""
     edges = np.linspace(np.min(x), np.max(x), bins + 1)
     index = np.clip(np.digitize(x, edges) - 1, 0, bins - 1)
     centers = 0.5 * (edges[:-1] + edges[1:])
-    rate = np.array([ok[index == b].mean() if np.any(index == b) else np.nan for b in range(bins)])
-    return centers, rate
+    full = [b for b in range(bins) if np.any(index == b)]
+    return centers[full], np.array([ok[index == b].mean() for b in full])
 
 
 def success_by_parameter(df, summary, path):
@@ -54,7 +60,7 @@ def success_by_parameter(df, summary, path):
                 rate = [ok[x == u].mean() for u in values]
                 ax.plot(values.astype(float), rate, "o-", label=_label(g["point"]))
             else:
-                centers, rate = _binned(x.astype(float), ok, BINS)
+                centers, rate = _binned(x.astype(float), ok, _bins(len(x), BINS))
                 ax.plot(centers, rate, "o-", label=_label(g["point"]))
         ax.set_xlabel(v["name"])
         ax.set_ylabel("success rate")
@@ -120,10 +126,12 @@ def success_map(df, summary, path):
     points = summary["per_grid_point"]
     cols = min(2, len(points))
     rows = (len(points) + cols - 1) // cols
-    fig, axes = plt.subplots(rows, cols, figsize=(5.2 * cols, 4.2 * rows), squeeze=False)
+    fig, axes = plt.subplots(rows, cols, figsize=(5.2 * cols, 4.2 * rows), squeeze=False,
+                             layout="constrained")
     x_all, y_all = df[xname].to_numpy(float), df[yname].to_numpy(float)
-    xe = np.linspace(x_all.min(), x_all.max(), MAP_BINS + 1)
-    ye = np.linspace(y_all.min(), y_all.max(), MAP_BINS + 1)
+    bins = int(np.clip(round(np.sqrt(len(df) / len(points) / 4)), 2, MAP_BINS))
+    xe = np.linspace(x_all.min(), x_all.max(), bins + 1)
+    ye = np.linspace(y_all.min(), y_all.max(), bins + 1)
     image = None
     for ax, g in zip(axes.flat, points):
         part = df[df["grid"] == g["grid"]]
@@ -133,7 +141,11 @@ def success_map(df, summary, path):
         good, _, _ = np.histogram2d(x, y, bins=[xe, ye], weights=ok)
         with np.errstate(invalid="ignore", divide="ignore"):
             rate = np.where(total > 0, good / total, np.nan)
-        image = ax.pcolormesh(xe, ye, rate.T, vmin=0, vmax=1, cmap="RdYlGn", shading="flat")
+        image = ax.pcolormesh(xe, ye, rate.T, vmin=0, vmax=1, cmap="RdYlGn", shading="flat", alpha=0.8)
+        # the runs themselves on top: dots succeeded, crosses did not
+        good_runs = ok > 0.5
+        ax.scatter(x[good_runs], y[good_runs], s=6, c="k", marker="o", linewidths=0, label="success")
+        ax.scatter(x[~good_runs], y[~good_runs], s=10, c="k", marker="x", linewidths=0.6, label="failure")
         ax.set_xlabel(xname)
         ax.set_ylabel(yname)
         ax.set_title(_label(g["point"]), fontsize=9)
