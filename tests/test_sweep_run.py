@@ -202,3 +202,31 @@ def test_plot_redraws_from_the_output_folder(small):
     proc = cli("plot", tmp / "one")
     assert proc.returncode == 0, proc.stderr
     assert (tmp / "one" / "envelope.png").exists() and (tmp / "one" / "success_map.png").exists()
+
+
+def test_a_reference_schedule_runs_alike_on_both_loops(dist, tmp_path):
+    body = """
+        system = "three_fmu"
+        engine = "{engine}"
+        samples = 2
+        seed = 9
+        stop_time = 6.0
+        record_interval = 0.001
+        [reference]
+        schedule = [[0.0, 10.0], [3.0, 15.0]]
+        [vary]
+        "thermal.tau_drive" = {{ dist = "uniform", low = 0.3, high = 0.5 }}
+        """
+    runs = {}
+    for engine in ("container", "fmpy"):
+        s = study.load(write_study(tmp_path, body.format(engine=engine), dist, name=f"{engine}.toml"))
+        runs[engine] = execute.run(s, workers=1, progress=False)
+    for sample in runs["container"].samples:
+        a, b = runs["container"].trajectories[sample.id], runs["fmpy"].trajectories[sample.id]
+        assert np.array_equal(a, b)
+        ra, rb = runs["container"].rows[sample.id], runs["fmpy"].rows[sample.id]
+        assert ra.keys() == rb.keys()
+        assert all(ra[k] == rb[k] or (ra[k] != ra[k] and rb[k] != rb[k]) for k in ra), (ra, rb)
+        # the angle heads for 10 deg, then for 15 deg from t = 3 s; metrics refer to 15 deg
+        assert a[2999] < 20.0 and abs(a[-1] - 15.0) < abs(a[3000] - 15.0)
+        assert runs["container"].rows[sample.id]["final_error"] == a[-1] - 15.0

@@ -17,7 +17,7 @@ def failed(g):
 
 def _run(args):
     try:
-        study = study_mod.load(args.study, dist=args.dist, samples=args.samples)
+        study = study_mod.load(args.study, dist=args.dist, samples=args.samples, engine=args.engine)
     except study_mod.StudyError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
@@ -54,6 +54,8 @@ def parser():
     where.add_argument("--scheduler", help="address of a running dask scheduler, tcp://HOST:PORT")
     run.add_argument("--out", help="output folder (default: out/sweep/<study name>)")
     run.add_argument("--dist", help="folder with the FMUs (overrides the study's dist)")
+    run.add_argument("--engine", choices=study_mod.ENGINES,
+                     help="inner loop (overrides the study's; default container)")
     run.add_argument("--batch-size", type=int, help="samples per task (default: about 4 tasks per worker)")
     run.add_argument("--quiet", action="store_true", help="no progress bar")
     run.set_defaults(func=_run)

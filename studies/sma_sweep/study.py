@@ -192,8 +192,8 @@ def _whole_steps(reader, key_path, value, step, what):
     return int(round(n))
 
 
-def load(path, dist=None, samples=None):
-    """Reads and checks a study file; `dist` and `samples` override the file's."""
+def load(path, dist=None, samples=None, engine=None):
+    """Reads and checks a study file; `dist`, `samples` and `engine` override the file's."""
     path = str(path)
     try:
         with open(path, "rb") as f:
@@ -246,7 +246,10 @@ def load(path, dist=None, samples=None):
     record_interval = _number(reader, data, "record_interval", ("record_interval",),
                               default=max(step, 0.05), positive=True)
     _whole_steps(reader, ("record_interval",), record_interval, step, "record_interval")
-    engine = data.get("engine", "container")
+    if engine is None:
+        engine = data.get("engine", "container")
+    elif engine not in ENGINES:
+        raise StudyError(f"--engine must be one of {', '.join(ENGINES)}, got {engine!r}")
     if engine not in ENGINES:
         raise reader.error(("engine",), f"unknown engine {engine!r} (known: {', '.join(ENGINES)})")
 
