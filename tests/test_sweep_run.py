@@ -213,7 +213,7 @@ def test_a_reference_schedule_runs_alike_on_both_loops(dist, tmp_path):
         stop_time = 6.0
         record_interval = 0.001
         [reference]
-        schedule = [[0.0, 10.0], [3.0, 15.0]]
+        schedule = [[0.0, 15.0], [3.0, 10.0]]
         [vary]
         "thermal.tau_drive" = {{ dist = "uniform", low = 0.3, high = 0.5 }}
         """
@@ -227,6 +227,6 @@ def test_a_reference_schedule_runs_alike_on_both_loops(dist, tmp_path):
         ra, rb = runs["container"].rows[sample.id], runs["fmpy"].rows[sample.id]
         assert ra.keys() == rb.keys()
         assert all(ra[k] == rb[k] or (ra[k] != ra[k] and rb[k] != rb[k]) for k in ra), (ra, rb)
-        # the angle heads for 10 deg, then for 15 deg from t = 3 s; metrics refer to 15 deg
-        assert a[2999] < 20.0 and abs(a[-1] - 15.0) < abs(a[3000] - 15.0)
-        assert runs["container"].rows[sample.id]["final_error"] == a[-1] - 15.0
+        # the angle heads for 15 deg, then for 10 deg from t = 3 s; metrics refer to 10 deg
+        assert abs(a[3000] - 15.0) < 1.0 and abs(a[-1] - 10.0) < 1.0
+        assert ra["final_error"] == a[-1] - 10.0
