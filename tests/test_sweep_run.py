@@ -36,6 +36,11 @@ record_interval = 0.1
 """
 
 
+def same_row(a, b):
+    """Two result rows alike, NaN equal to NaN."""
+    return a.keys() == b.keys() and all(a[k] == b[k] or (a[k] != a[k] and b[k] != b[k]) for k in a)
+
+
 def run_study(path, out, *args):
     proc = cli("run", path, "--out", out, "--quiet", *args)
     assert proc.returncode == 0, proc.stderr[-3000:]
@@ -74,8 +79,35 @@ def test_inner_loop_equals_the_fmpy_master_loop_bit_for_bit(dist, tmp_path, engi
         expected = settling_time(ref, v["pid.phi_ref"])
         assert row["settling_time"] == (expected if expected is not None else pytest.approx(np.nan, nan_ok=True))
         assert row["overshoot"] == overshoot(ref, v["pid.phi_ref"])
-        assert row["max_T_cmd"] == ref["pid.T_cmd"].max()
+        assert row["max_T_cmd"] == ref["pid.T_cmd"][:-1].max(), "Jacobi: the finger steps with rows 0 .. n-1"
         assert row["final_error"] == ref["finger.phi"][-1] - v["pid.phi_ref"]
+
+
+def test_gauss_seidel_container_equals_the_gauss_seidel_fmpy_loop(dist, tmp_path):
+    # the tracking lane's setting: the PID steps first, the finger reads its new command
+    body = """
+        system = "two_fmu"
+        engine = "{engine}"
+        scheme = "{scheme}"
+        samples = 2
+        seed = 3
+        stop_time = 4.0
+        record_interval = 0.001
+        [vary]
+        "finger.A_s" = {{ dist = "uniform", delta = 2.0 }}
+        "finger.delay" = {{ dist = "uniform", low = 0.3, high = 0.5 }}
+        """
+    runs = {}
+    for engine, scheme in (("container", "gauss_seidel"), ("fmpy", "gauss_seidel"), ("container", "jacobi")):
+        path = write_study(tmp_path, body.format(engine=engine, scheme=scheme), dist, name=f"{engine}_{scheme}.toml")
+        runs[engine, scheme] = execute.run(study.load(path), workers=1, progress=False)
+    for sample in runs["fmpy", "gauss_seidel"].samples:
+        a = runs["container", "gauss_seidel"].trajectories[sample.id]
+        b = runs["fmpy", "gauss_seidel"].trajectories[sample.id]
+        assert np.array_equal(a, b)
+        assert same_row(runs["container", "gauss_seidel"].rows[sample.id], runs["fmpy", "gauss_seidel"].rows[sample.id])
+        # and the scheme matters: one step less delay in the loop
+        assert not np.array_equal(a, runs["container", "jacobi"].trajectories[sample.id])
 
 
 def test_three_fmu_container_loop_equals_fmpy_master(dist, tmp_path):
@@ -225,8 +257,7 @@ def test_a_reference_schedule_runs_alike_on_both_loops(dist, tmp_path):
         a, b = runs["container"].trajectories[sample.id], runs["fmpy"].trajectories[sample.id]
         assert np.array_equal(a, b)
         ra, rb = runs["container"].rows[sample.id], runs["fmpy"].rows[sample.id]
-        assert ra.keys() == rb.keys()
-        assert all(ra[k] == rb[k] or (ra[k] != ra[k] and rb[k] != rb[k]) for k in ra), (ra, rb)
+        assert same_row(ra, rb), (ra, rb)
         # the angle heads for 15 deg, then for 10 deg from t = 3 s; metrics refer to 10 deg
         assert abs(a[3000] - 15.0) < 1.0 and abs(a[-1] - 10.0) < 1.0
         assert ra["final_error"] == a[-1] - 10.0

@@ -113,6 +113,7 @@ BAD = [
     ('samples = 2.5\n', 2, r"samples needs a whole number"),
     ('sistem = "two_fmu"\n', 2, r"unknown key 'sistem'"),
     ('system = "four_fmu"\n', 2, r"unknown system 'four_fmu'"),
+    ('samples = 1\nscheme = "newton"\n', 3, r"unknown scheme 'newton'"),
     ('[reference]\nschedule = [[0.0, 10.0], [0.0, 20.0]]\n', 3, r"schedule times must increase"),
     ('[plots]\nmap = ["finger.A_s", "finger.delay"]\n', 3, r"not varied"),
 ]
@@ -169,6 +170,7 @@ def test_the_shipped_robustness_study_is_valid_apart_from_strategy(tmp_path, dis
     path.write_text("\n".join(lines[:strategy[0]] + lines[strategy[0] + 1:]) + "\n")
     s = study.load(path, dist=str(dist))
     assert s.samples == 1000 and s.system.name == "two_fmu" and s.stop_time == 20.0
+    assert s.scheme == "gauss_seidel" and s.engine == "container"
     assert {p.name: p.dist.kind for p in s.varied} == {
         **{f"finger.{n}": "uniform" for n in ("A_s", "A_f", "M_s", "M_f", "E_A", "E_M", "delay")},
         "pid.phi_ref": "grid"}

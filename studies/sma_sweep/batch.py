@@ -57,7 +57,10 @@ def run_one(spec, loop, sample_id, values):
         row["error"] = str(e)
         return row, None
     target, start = spec.final_target(values)
-    row.update(metrics.compute(phi, t_cmd, spec.step, target, start, spec.band,
+    # the commands the plant stepped with: Jacobi hands row k to the step from t_k, Gauss-Seidel
+    # the PID's new command of that step (row k + 1)
+    applied = t_cmd[1:] if spec.scheme == "gauss_seidel" else t_cmd[:-1]
+    row.update(metrics.compute(phi, applied, spec.step, target, start, spec.band,
                                spec.max_settling_time, spec.max_overshoot))
     row["error"] = None
     return row, phi[::spec.record_every].copy()

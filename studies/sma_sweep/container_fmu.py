@@ -34,6 +34,9 @@ def _format(value):
 
 
 def _order(study):
+    if study.scheme == "gauss_seidel":
+        # sequential mode steps the FMUs in this order: the system's (PID first)
+        return list(study.system.fmus)
     return ["finger"] + [c for c in study.system.fmus if c != "finger"]
 
 
@@ -82,7 +85,8 @@ def build(study):
         proc = subprocess.run(
             [sys.executable, "-m", "fmu_manipulation_toolbox.cli.fmucontainer",
              "-container", f"{NAME}.csv:{study.step!r}", "-fmu-directory", tmp,
-             "-no-auto-link", "-no-auto-input", "-no-auto-output"],
+             "-no-auto-link", "-no-auto-input", "-no-auto-output"]
+            + (["-sequential"] if study.scheme == "gauss_seidel" else []),
             capture_output=True, text=True)
         log = proc.stdout + proc.stderr
         allowed = [f"{c}.fmu/{v}' is not connected" for c, v in _unwired(study)]

@@ -1,7 +1,9 @@
 """The reference inner loop: the system's FMUs stepped by fmpy, as tests/cosim/fmpy_master.py.
 
 Jacobi with a one-step delay: at every communication point t = k h all outputs are read and
-routed along the connections, then every FMU steps from t by h. Initialization as in
+routed along the connections, then every FMU steps from t by h. Or, with
+`scheme = "gauss_seidel"`, the FMUs step in the system's order (PID first), each after reading
+the outputs of the ones before it (the tracking lane's `simulate_gauss_seidel`). Initialization as in
 fmpy_master: setupExperiment, start values, enterInitializationMode, start values again, one
 routing pass per FMU, exitInitializationMode. The instances are created once per worker
 thread and reused: fmi2Reset between runs (FMI 2.0 §2.1.6 puts the FMU back into the
@@ -115,19 +117,26 @@ class FmpyLoop:
         finger, pid = fmus["finger"], fmus["pid"]
         phi[0], t_cmd[0] = finger.get("phi"), pid.get("T_cmd")
         changes = {k: v for k, v in spec.schedule if k > 0}
+        gauss_seidel = spec.scheme == "gauss_seidel"
+        into = {c: [x for x in spec.connections if x[2] == c] for c in spec.components}
         for k in range(n):
             if k in changes:
                 pid.set("phi_ref", changes[k])
-            self._route()
             t = k * h
-            for f in fmus.values():
-                f.slave.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+            if gauss_seidel:
+                for c, f in fmus.items():
+                    self._route(into[c])
+                    f.slave.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+            else:
+                self._route()
+                for f in fmus.values():
+                    f.slave.doStep(currentCommunicationPoint=t, communicationStepSize=h)
             phi[k + 1], t_cmd[k + 1] = finger.get("phi"), pid.get("T_cmd")
         self.runs += 1
         return phi, t_cmd
 
-    def _route(self):
+    def _route(self, connections=None):
         values = [(dst, dst_var, self.fmus[src].get(src_var))
-                  for src, src_var, dst, dst_var in self.spec.connections]
+                  for src, src_var, dst, dst_var in (self.spec.connections if connections is None else connections)]
         for dst, dst_var, value in values:
             self.fmus[dst].set(dst_var, value)

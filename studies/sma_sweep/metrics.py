@@ -7,7 +7,11 @@ All metrics refer to the last reference segment (the whole run for a single step
   tests/cosim/closed_loop.settling_time, which measures from t = 0);
 - overshoot: how far the angle went past the target in its direction of travel, deg (0 when
   it never crossed it), as tests/cosim/closed_loop.overshoot;
-- max_T_cmd: the largest temperature command of the whole run, degC;
+- max_T_cmd: the largest temperature command the plant stepped with, degC: the PID's output
+  at t_0 .. t_{n-1} under Jacobi, its output after each of its steps under Gauss-Seidel (the
+  finger reads it in the same step). So the value at t = 0 under Gauss-Seidel, which the
+  plant never gets, does not count: the container computes it with phi = 0 (its
+  initialization cuts the loop before the PID), fmpy with phi = phi0;
 - success: settled, and within the study's max_settling_time and max_overshoot if given.
 """
 
@@ -20,7 +24,8 @@ NAMES = ("final_error", "settling_time", "overshoot", "max_T_cmd")
 
 def compute(phi, t_cmd, step, target, segment_start_step, band, max_settling_time=None,
             max_overshoot=None):
-    """The metrics dict (with `success`) of one run; `phi` and `t_cmd` hold n_steps + 1 values."""
+    """The metrics dict (with `success`) of one run; `phi` holds n_steps + 1 values, `t_cmd`
+    the n_steps commands the plant stepped with."""
     seg = phi[segment_start_step:]
     outside = np.abs(seg - target) > band
     if outside[-1]:

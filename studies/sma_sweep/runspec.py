@@ -9,6 +9,7 @@ from .systems import REFERENCE
 @dataclass(frozen=True)
 class RunSpec:
     engine: str  # "container" or "fmpy"
+    scheme: str  # "jacobi" or "gauss_seidel" (components step in `components` order)
     bundle: str  # key of the FmuBundle holding the FMUs
     components: tuple  # component names, stepping order
     fmu_files: tuple  # (component, FMU file name in the bundle) for fmpy; (("container", name),)
@@ -58,7 +59,7 @@ def make(study, engine, bundle, container_vrs=()):
     else:
         fmu_files = tuple((c, f"{c}.fmu") for c in study.system.fmus)
     return RunSpec(
-        engine=engine, bundle=bundle, components=tuple(study.system.fmus), fmu_files=fmu_files,
+        engine=engine, scheme=study.scheme, bundle=bundle, components=tuple(study.system.fmus), fmu_files=fmu_files,
         connections=tuple((c.src, c.src_var, c.dst, c.dst_var) for c in study.system.connections),
         fixed=tuple(fixed),
         varied=tuple((p.component, p.variable, p.type) for p in study.varied),

@@ -16,7 +16,8 @@ from . import distributions, toml_lines
 from .systems import REFERENCE, SYSTEMS
 
 ENGINES = ("container", "fmpy")
-TOP_KEYS = {"name", "system", "dist", "samples", "seed", "stop_time", "step", "engine",
+SCHEMES = ("jacobi", "gauss_seidel")
+TOP_KEYS = {"name", "system", "dist", "samples", "seed", "stop_time", "step", "engine", "scheme",
             "record_interval", "criteria", "reference", "start", "vary", "plots"}
 CRITERIA_KEYS = {"settling_band", "max_settling_time", "max_overshoot"}
 
@@ -64,6 +65,7 @@ class Study:
     stop_time: float
     step: float
     engine: str
+    scheme: str
     record_interval: float
     settling_band: float
     max_settling_time: float | None
@@ -253,6 +255,10 @@ def load(path, dist=None, samples=None, engine=None):
     if engine not in ENGINES:
         raise reader.error(("engine",), f"unknown engine {engine!r} (known: {', '.join(ENGINES)})")
 
+    scheme = data.get("scheme", "jacobi")
+    if scheme not in SCHEMES:
+        raise reader.error(("scheme",), f"unknown scheme {scheme!r} (known: {', '.join(SCHEMES)})")
+
     criteria = data.get("criteria", {})
     if not isinstance(criteria, dict):
         raise reader.error(("criteria",), "criteria needs a table")
@@ -283,6 +289,14 @@ def load(path, dist=None, samples=None, engine=None):
             starts.setdefault(component, {})[var_name] = _typed(reader, kp, var.type, value)
             types[(component, var_name)] = var.type
 
+    for component, var_name, source in system.mirrored_starts:
+        var = variables[component].get(var_name)
+        value = starts.get(source, {}).get(var_name)
+        if var is not None and var.causality == "parameter" and value is not None:
+            if var_name not in start_table.get(component, {}):
+                starts.setdefault(component, {})[var_name] = _typed(reader, ("start", source, var_name), var.type, value)
+                types[(component, var_name)] = var.type
+
     varied = []
     vary = data.get("vary", {})
     if not isinstance(vary, dict):
@@ -305,7 +319,7 @@ def load(path, dist=None, samples=None, engine=None):
     plot_map = _plot_map(reader, data.get("plots", {}), varied)
 
     return Study(path=path, name=name, system=system, dist_dir=dist_dir, fmu_paths=fmu_paths,
-                 samples=n, seed=seed, stop_time=float(stop_time), step=float(step), engine=engine,
+                 samples=n, seed=seed, stop_time=float(stop_time), step=float(step), engine=engine, scheme=scheme,
                  record_interval=float(record_interval), settling_band=float(band),
                  max_settling_time=max_settling, max_overshoot=max_overshoot, starts=starts,
                  varied=varied, schedule=schedule, types=types, plot_map=plot_map, text=text)

@@ -6,7 +6,8 @@
 - `three_fmu`: issue #5's loop, SmaPid -> SmaWireThermal (driver mode) -> SmaFinger (delay 0)
   -> SmaPid, start values as tests/cosim/system.py.
 
-A study adds its own start values on top of `default_starts`. Every run records the finger's
+A study adds its own start values on top of `default_starts`; in the two-FMU loop a SmaPid
+with an internal finger model (the tracking strategy) gets the finger's start state too. Every run records the finger's
 angle and the PID's temperature command at every communication point; the metrics and the
 trajectory envelope are computed from those two signals.
 """
@@ -36,6 +37,9 @@ class System:
     fmus: dict
     connections: tuple
     default_starts: dict
+    # (component, variable, from component): start values copied from another component when
+    # the FMU declares the variable and the study does not set it
+    mirrored_starts: tuple = ()
 
 
 # (component, variable) the runs record, in this order.
@@ -57,6 +61,9 @@ SYSTEMS = {
             "pid": {"phi_ref": PHI_REF_DEG},
             "finger": {"phi0": START_ANGLE_DEG, "T_phi0": AMBIENT_DEGC, "T_wire0": AMBIENT_DEGC},
         },
+        # the tracking strategy's internal finger (SmaPid's finger parameters, same names)
+        # starts where the plant starts, as in tests/cosim/closed_loop.py
+        mirrored_starts=tuple(("pid", v, "finger") for v in ("phi0", "T_phi0", "T_wire0")),
     ),
     "three_fmu": System(
         name="three_fmu",
