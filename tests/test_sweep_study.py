@@ -49,6 +49,15 @@ def test_a_good_study_loads_with_every_distribution(tmp_path, dist):
     e_a = s.param("finger.E_A").dist
     assert (e_a.low, e_a.high) == pytest.approx((0.9 * 69e9, 1.1 * 69e9))
     assert s.param("finger.zeta").dist.mean == 1.5, "normal without mean: the nominal value"
+    # a SmaPid with an internal finger (tracking strategy) starts it where the plant starts;
+    # one without such parameters gets none of them
+    from fmpy import read_model_description
+
+    pid_vars = {v.name for v in read_model_description(str(dist / "SmaPid.fmu")).modelVariables}
+    for name in ("phi0", "T_phi0", "T_wire0"):
+        assert (name in s.starts["pid"]) == (name in pid_vars)
+        if name in pid_vars:
+            assert s.starts["pid"][name] == s.starts["finger"][name]
 
 
 def test_samples_are_draws_times_grid_and_deterministic(tmp_path, dist):
