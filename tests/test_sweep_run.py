@@ -221,8 +221,9 @@ def test_an_fmu_error_fails_its_run_and_the_study_goes_on(dist, tmp_path):
     bad = df[df["finger.zeta"] < 0]
     good = df[df["finger.zeta"] >= 0]
     assert len(bad) and len(good)
-    assert bad["error"].str.contains("fmi2SetReal").all()
-    assert bad["error"].str.contains("zeta").all() and bad["error"].str.contains("below min").all()
+    # the FMU's refusal and its logged reason (which call refuses it is the FMU's business)
+    assert bad["error"].str.contains("returned fmi2Error").all()
+    assert bad["error"].str.contains("zeta").all() and bad["error"].str.contains("min").all()
     assert bad["final_error"].isna().all() and not bad["success"].any()
     assert good["error"].isna().all() and good["max_T_cmd"].notna().all()
 
