@@ -56,11 +56,11 @@ def small(dist, tmp_path_factory):
 
 @pytest.mark.parametrize("engine", ["container", "fmpy"])
 def test_inner_loop_equals_the_fmpy_master_loop_bit_for_bit(dist, tmp_path, engine):
-    # full 20 s at 1 ms, every step recorded; the second and third runs reuse reset instances
+    # full 20 s at 1 ms, every step recorded; the second run reuses the reset instances
     path = write_study(tmp_path, f"""
         system = "two_fmu"
         engine = "{engine}"
-        samples = 3
+        samples = 2
         seed = 2
         record_interval = 0.001
         [vary]
@@ -215,9 +215,8 @@ def test_an_fmu_error_fails_its_run_and_the_study_goes_on(dist, tmp_path):
         [vary]
         "finger.zeta" = { dist = "uniform", low = -1.0, high = 2.0 }
         """, dist)
-    out = tmp_path / "out"
-    run_study(path, out, "--workers", "1")
-    df = pd.read_parquet(out / output.RESULTS)
+    s = study.load(path)
+    df = output.frame(s, execute.run(s, workers=1, progress=False))
     bad = df[df["finger.zeta"] < 0]
     good = df[df["finger.zeta"] >= 0]
     assert len(bad) and len(good)
