@@ -28,6 +28,9 @@ seed = 11
 stop_time = 10.0
 record_interval = 0.1
 
+[start.pid]
+strategy = 0  # the paper strategy, whose spread of settling times these tests were built on
+
 [vary]
 "finger.A_s" = { dist = "uniform", delta = 2.0 }
 "finger.E_M" = { dist = "uniform", rel_delta = 0.1 }
