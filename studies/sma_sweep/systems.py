@@ -74,7 +74,7 @@ SYSTEMS = {
             Connection("finger", "phi", "pid", "phi"),
         ),
         default_starts={
-            "pid": {"phi_ref": PHI_REF_DEG},
+            "pid": {"phi_ref": PHI_REF_DEG, "strategy": 0},  # issue #5's loop runs the paper strategy (tests/cosim/system.py)
             "thermal": {"driver": True, "T_wire0": AMBIENT_DEGC, "T_ambient": AMBIENT_DEGC},
             "finger": {"delay": 0.0, "phi0": START_ANGLE_DEG, "T_phi0": AMBIENT_DEGC,
                        "T_wire0": AMBIENT_DEGC},
