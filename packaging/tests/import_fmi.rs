@@ -161,6 +161,7 @@ const T_CMD: u32 = 10;
 const T_FF: u32 = 11;
 const T_MIN: u32 = 103;
 const T_MAX: u32 = 104;
+const STRATEGY: u32 = 210;
 
 #[test]
 fn pid_commands_more_heat_when_the_finger_hangs_low() {
@@ -170,6 +171,8 @@ fn pid_commands_more_heat_when_the_finger_hangs_low() {
         .expect("fmi2Instantiate");
     inst.set_real(&[PHI_REF, PID_PHI], &[10.0, 10.0])
         .expect("start values");
+    // the paper's PID (the sign convention of its gains); the default is the tracking strategy
+    inst.set_integer(&[STRATEGY], &[0]).expect("strategy");
     inst.enter_initialization_mode().expect("enter init");
     inst.exit_initialization_mode().expect("exit init");
     let mut t = 0.0;
