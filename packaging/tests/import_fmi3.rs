@@ -221,6 +221,9 @@ fn finger_staircase_is_the_same_through_both_versions() {
     assert!(hi - lo > 5.0, "the staircase moved the finger: {lo}..{hi}");
 }
 
+/// SmaPid's `strategy` (Integer: 0 = paper, 1 = tracking)
+const PID_STRATEGY: u32 = 210;
+
 #[test]
 fn pid_fmi3_commands_more_heat_when_the_finger_hangs_low() {
     let fmu: Fmi3Import =
@@ -230,6 +233,8 @@ fn pid_fmi3_commands_more_heat_when_the_finger_hangs_low() {
         .expect("instantiate");
     inst.set_float64(&[PHI_REF, PID_PHI], &[10.0, 10.0])
         .expect("start values");
+    // the paper's PID (the sign convention of its gains); the default is the tracking strategy
+    inst.set_int32(&[PID_STRATEGY], &[0]).expect("strategy");
     inst.enter_initialization_mode(None, 0.0, None)
         .expect("enter");
     inst.exit_initialization_mode().expect("exit");
