@@ -31,19 +31,24 @@ def test_fmi2_does_not_build_with_panic_abort():
     assert 'fmi2 needs panic = "unwind"' in result.stderr, result.stderr[-2000:]
 
 
-def test_unsafe_code_is_denied_in_every_crate_but_fmi2():
+# The FMI export layers: the FMI 2.0 layer and the FMI 3.0 skin over its instance core.
+EXPORT_LAYERS = ("fmi2", "fmi3")
+
+
+def test_unsafe_code_is_denied_outside_the_fmi_export_layers():
     workspace = toml("Cargo.toml")["workspace"]
     assert workspace["lints"]["rust"]["unsafe_code"] in ("deny", "forbid")
     for member in workspace["members"]:
         manifest = toml(os.path.join(member, "Cargo.toml"))
         lints = manifest.get("lints", {})
-        if manifest["package"]["name"] == "fmi2":
-            # it holds the project's unsafe (and its lib.rs makes every block documented)
+        if manifest["package"]["name"] in EXPORT_LAYERS:
+            # they hold the project's unsafe (and their lib.rs makes every block documented)
             assert lints.get("workspace") is not True
         else:
             assert lints.get("workspace") is True, f"{member} does not inherit the workspace lints"
-    with open(os.path.join(REPO, "fmu-src/fmi2/src/lib.rs")) as f:
-        assert "#![deny(clippy::undocumented_unsafe_blocks)]" in f.read()
+    for layer in EXPORT_LAYERS:
+        with open(os.path.join(REPO, f"fmu-src/{layer}/src/lib.rs")) as f:
+            assert "#![deny(clippy::undocumented_unsafe_blocks)]" in f.read(), layer
 
 
 def test_release_fmus_link_no_counting_allocator():
