@@ -12,6 +12,7 @@ use fmi2::snapshot::{Reader, Writer};
 use fmi2::{Model, Variables};
 use sma_physics::{Mode, N_FIELDS, Params, Plant, StepError};
 
+use crate::physics_params::physics_param_array;
 use crate::units;
 
 fmi2::variables! {
@@ -116,32 +117,7 @@ pub static GUID: [u8; 39] = fmi2::decl::guid(&DECL);
 
 /// The parameter values in the order of `sma_physics::FIELDS`.
 fn param_array(v: &FingerVars) -> [f64; N_FIELDS] {
-    [
-        v.E_A,
-        v.E_M,
-        v.alpha_A,
-        v.alpha_M,
-        v.A_s,
-        v.A_f,
-        v.M_s,
-        v.M_f,
-        v.T_ref,
-        v.finish_fraction,
-        v.H_max,
-        f64::from(v.n_wires),
-        v.d_wire,
-        v.L_wire,
-        v.eps_horizontal,
-        v.M,
-        v.l,
-        v.delta,
-        v.g,
-        v.zeta,
-        v.load_torque,
-        v.delay,
-        v.phi0,
-        v.T_phi0,
-    ]
+    physics_param_array!(v)
 }
 
 /// The physics parameters the variables describe, validated.

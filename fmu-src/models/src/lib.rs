@@ -3,6 +3,7 @@
 //! Nothing here touches a pointer; the thin cdylib crates (fmu-src/SmaFinger, …) export them.
 
 pub mod finger;
+mod physics_params;
 pub mod pid;
 pub mod pid_model;
 pub mod thermal;

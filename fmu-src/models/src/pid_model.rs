@@ -8,6 +8,7 @@ use sma_control::tracking_schedule::POINTS;
 use sma_control::{Tracking, TrackingError, TrackingParams, TrackingState};
 use sma_physics::{FIELDS, N_FIELDS, ParamError, Params};
 
+use crate::physics_params::physics_param_array;
 use crate::pid::PidVars;
 
 /// The schedule sma-tune wrote.
@@ -41,33 +42,9 @@ pub const NAMES: [&str; N_FIELDS] = [
     "T_phi0",
 ];
 
+/// The parameter values in the order of `sma_physics::FIELDS`.
 fn param_array(v: &PidVars) -> [f64; N_FIELDS] {
-    [
-        v.E_A,
-        v.E_M,
-        v.alpha_A,
-        v.alpha_M,
-        v.A_s,
-        v.A_f,
-        v.M_s,
-        v.M_f,
-        v.T_ref,
-        v.finish_fraction,
-        v.H_max,
-        f64::from(v.n_wires),
-        v.d_wire,
-        v.L_wire,
-        v.eps_horizontal,
-        v.M,
-        v.l,
-        v.delta,
-        v.g,
-        v.zeta,
-        v.load_torque,
-        v.delay,
-        v.phi0,
-        v.T_phi0,
-    ]
+    physics_param_array!(v)
 }
 
 /// The FMU variable behind a physics field name ("sma.a_f" → "A_f"); derived quantities
