@@ -140,13 +140,18 @@ def plot(path, steps, stairs):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(2, 2, figsize=(13, 8), sharex="col")
+    # Steps run 20 s, the staircase 48 s: the top row shares its own time axis, not the
+    # staircase's (a shared column axis would squeeze the steps into the left 40 %).
+    fig, axes = plt.subplots(2, 2, figsize=(13, 8))
+    axes[0][0].sharex(axes[0][1])
+    axes[1][0].sharex(axes[1][1])
     for col, name in enumerate(STRATEGIES):
         ax = axes[0][col]
         for phi_ref, result in steps[name].items():
             line, = ax.plot(result["time"], result["finger.phi"], label=f"ref {phi_ref:g}°")
             ax.axhline(phi_ref, color=line.get_color(), linestyle=":", linewidth=0.8)
         ax.set_title(f"strategy {name}: steps from 32°")
+        ax.set_xlabel("time (s)")
         ax.set_ylabel("φ below horizontal (deg)")
         ax.invert_yaxis()
         ax.legend(loc="center right", fontsize=8)
