@@ -11,11 +11,22 @@ use crate::xml::{Attrs, Xml};
 /// What the fmi2 export layer implements, stated once in the layer (and hashed into the GUID).
 const CO_SIMULATION_FLAGS: [(&str, &str); 10] = fmi2::decl::CO_SIMULATION_FLAGS;
 
+/// Root attributes in XSD order (the same in both versions but for the version and the
+/// name of the identity attribute: FMI 2.0 `guid`, FMI 3.0 `instantiationToken`).
 pub fn root_attributes(decl: &ModelDecl, guid: &str, generation: &Generation) -> Attrs {
+    versioned_root_attributes(decl, ("2.0", "guid", guid), generation)
+}
+
+/// `identity` is (fmiVersion, the identity attribute's name, its value).
+pub(crate) fn versioned_root_attributes(
+    decl: &ModelDecl,
+    (version, identity_name, identity): (&str, &'static str, &str),
+    generation: &Generation,
+) -> Attrs {
     let mut a: Attrs = vec![
-        ("fmiVersion", "2.0".into()),
+        ("fmiVersion", version.into()),
         ("modelName", decl.model_name.into()),
-        ("guid", guid.into()),
+        (identity_name, identity.into()),
     ];
     if !decl.description.is_empty() {
         a.push(("description", decl.description.into()));
@@ -30,8 +41,17 @@ pub fn root_attributes(decl: &ModelDecl, guid: &str, generation: &Generation) ->
 }
 
 pub fn write_co_simulation(x: &mut Xml, decl: &ModelDecl) -> Result<(), Error> {
+    write_co_simulation_flags(x, decl, &CO_SIMULATION_FLAGS)
+}
+
+/// `<CoSimulation>` with the flags of the export layer that implements them.
+pub(crate) fn write_co_simulation_flags(
+    x: &mut Xml,
+    decl: &ModelDecl,
+    flags: &[(&'static str, &str)],
+) -> Result<(), Error> {
     let mut a: Attrs = vec![("modelIdentifier", decl.model_identifier.into())];
-    a.extend(CO_SIMULATION_FLAGS.iter().map(|(k, v)| (*k, v.to_string())));
+    a.extend(flags.iter().map(|(k, v)| (*k, v.to_string())));
     x.empty("CoSimulation", &a)
 }
 

@@ -11,16 +11,18 @@ use crate::xml::{Attrs, Xml};
 pub fn write_model_variables(x: &mut Xml, decl: &ModelDecl) -> Result<(), Error> {
     x.start("ModelVariables", &Vec::new())?;
     for v in decl.variables {
-        x.start("ScalarVariable", &scalar_variable_attributes(v))?;
+        x.start("ScalarVariable", &common_attributes(v))?;
         x.empty(type_name(&v.ty), &type_attributes(v)?)?;
         x.end("ScalarVariable")?;
     }
     x.end("ModelVariables")
 }
 
-/// causality and variability are always written: the default variability, continuous, is
-/// illegal for Integer and Boolean, and explicit values are easier to review.
-fn scalar_variable_attributes(v: &Variable) -> Attrs {
+/// The attributes every variable has in both versions (FMI 2.0 `<ScalarVariable>`, FMI 3.0
+/// fmi3AbstractVariable), in the order both XSDs give. causality and variability are always
+/// written: the default variability, continuous, is illegal for Integer and Boolean, and
+/// explicit values are easier to review.
+pub(crate) fn common_attributes(v: &Variable) -> Attrs {
     let mut a: Attrs = vec![
         ("name", v.name.into()),
         ("valueReference", v.vr.to_string()),
@@ -36,8 +38,10 @@ fn scalar_variable_attributes(v: &Variable) -> Attrs {
     a
 }
 
-/// Attributes of `<Real>`, `<Integer>` or `<Boolean>`, in XSD order.
-fn type_attributes(v: &Variable) -> Result<Attrs, Error> {
+/// Attributes of `<Real>`, `<Integer>` or `<Boolean>` (FMI 2.0) and of `<Float64>`,
+/// `<Int32>` or `<Boolean>` (FMI 3.0): the same names in the same XSD order (unit, min, max,
+/// start) in both versions.
+pub(crate) fn type_attributes(v: &Variable) -> Result<Attrs, Error> {
     let mut a = Attrs::new();
     match v.ty {
         VarType::Real {
