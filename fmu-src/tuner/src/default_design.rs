@@ -70,6 +70,38 @@ pub struct FingerDesign {
 /// Computes the default design for parameter set `p` (normally `Params::calibrated()`).
 pub fn default_design(p: &Params) -> Result<FingerDesign, TuneError> {
     let point = operating_point(p, DESIGN_T0, Branch::Heating);
+    let VertexDesign {
+        lmi,
+        care,
+        lmi_care_diff,
+        gains,
+    } = vertex_design(&point)?;
+    Ok(FingerDesign {
+        point,
+        lmi,
+        care,
+        lmi_care_diff,
+        gains,
+    })
+}
+
+/// The paper's method on one vertex, as the default design and every point of the tracking
+/// schedule use it.
+#[derive(Debug, Clone)]
+pub struct VertexDesign {
+    /// Verified LMI (min γ) answer.
+    pub lmi: LmiDesign,
+    /// CARE solution of the same vertex and weights (the exact optimum).
+    pub care: CareSolution,
+    /// max relative difference LMI vs CARE gains.
+    pub lmi_care_diff: f64,
+    /// The gains to write: the exact optimum, from the CARE.
+    pub gains: PidGains,
+}
+
+/// LMI (15)–(17) with the default weights and objective on `point`'s vertex, verified, checked
+/// against the CARE to [`LMI_CARE_AGREEMENT`]; the CARE's gains are the ones written.
+pub fn vertex_design(point: &OperatingPoint) -> Result<VertexDesign, TuneError> {
     let w = weights();
     let lmi = lmi_design(
         std::slice::from_ref(&point.vertex),
@@ -78,11 +110,12 @@ pub fn default_design(p: &Params) -> Result<FingerDesign, TuneError> {
         &LmiOptions::default(),
     )?;
     let care = care_design(&point.vertex, &w)?;
+    // A zero CARE gain component (none in the Table I data) must not divide by zero.
     let lmi_care_diff = lmi
         .k
         .iter()
         .zip(care.k.iter())
-        .map(|(a, b)| (a - b).abs() / b.abs())
+        .map(|(a, b)| (a - b).abs() / b.abs().max(f64::MIN_POSITIVE))
         .fold(0.0, f64::max);
     if !at_most(lmi_care_diff, LMI_CARE_AGREEMENT) {
         return Err(TuneError::OracleMismatch {
@@ -91,8 +124,7 @@ pub fn default_design(p: &Params) -> Result<FingerDesign, TuneError> {
     }
     let gains = PidGains::from_state_gain(&care.k)
         .ok_or_else(|| TuneError::InvalidInput("gain is not 1×3".into()))?;
-    Ok(FingerDesign {
-        point,
+    Ok(VertexDesign {
         lmi,
         care,
         lmi_care_diff,

@@ -12,12 +12,10 @@ use std::path::PathBuf;
 
 use sma_physics::{Branch, Params};
 
-use crate::default_design::{LMI_CARE_AGREEMENT, objective, weights};
-use crate::design::{LmiOptions, care_design, lmi_design};
+use crate::default_design::vertex_design;
 use crate::error::TuneError;
 use crate::gains_file::PidGains;
 use crate::linearise::{OperatingPoint, table1_points};
-use crate::verify::at_most;
 
 /// One scheduled point and how its gains were verified.
 #[derive(Debug, Clone)]
@@ -34,35 +32,15 @@ pub struct ScheduleEntry {
 
 /// Designs every Table I point of `p` (normally `Params::calibrated()`).
 pub fn tracking_schedule(p: &Params) -> Result<Vec<ScheduleEntry>, TuneError> {
-    let w = weights();
     table1_points(p)
         .into_iter()
         .map(|point| {
-            let lmi = lmi_design(
-                std::slice::from_ref(&point.vertex),
-                &w,
-                &objective(),
-                &LmiOptions::default(),
-            )?;
-            let care = care_design(&point.vertex, &w)?;
-            let lmi_care_diff = lmi
-                .k
-                .iter()
-                .zip(care.k.iter())
-                .map(|(a, b)| (a - b).abs() / b.abs().max(f64::MIN_POSITIVE))
-                .fold(0.0, f64::max);
-            if !at_most(lmi_care_diff, LMI_CARE_AGREEMENT) {
-                return Err(TuneError::OracleMismatch {
-                    rel_diff: lmi_care_diff,
-                });
-            }
-            let gains = PidGains::from_state_gain(&care.k)
-                .ok_or_else(|| TuneError::InvalidInput("gain is not 1×3".into()))?;
+            let d = vertex_design(&point)?;
             Ok(ScheduleEntry {
-                gamma: lmi.bound,
+                gamma: d.lmi.bound,
                 point,
-                gains,
-                lmi_care_diff,
+                gains: d.gains,
+                lmi_care_diff: d.lmi_care_diff,
             })
         })
         .collect()
