@@ -54,23 +54,12 @@ pub fn write_fmu_at(
     let guid = verified_guid(decl, guid)?;
     let xml = model_description_xml(decl, guid, generation)?;
     let library = read_verified_library(so_path, decl.model_identifier, guid)?;
-    let entries = [
-        Entry {
-            path: "modelDescription.xml".into(),
-            bytes: xml.into_bytes(),
-            mode: 0o644,
-        },
-        Entry {
-            path: library_path(decl),
-            bytes: library,
-            mode: 0o755,
-        },
-        Entry {
-            path: "documentation/index.html".into(),
-            bytes: index_html(decl, guid, doc_extra).into_bytes(),
-            mode: 0o644,
-        },
-    ];
+    let entries = fmu_entries(
+        xml,
+        library_path(decl),
+        library,
+        index_html(decl, guid, doc_extra),
+    );
     write_zip_atomically(out, &entries, zip_time(generation))
 }
 
@@ -88,24 +77,39 @@ pub fn write_fmu3_at(
     let token = verified_guid(decl, guid)?;
     let xml = model_description::fmi3::model_description_xml(decl, token, generation)?;
     let library = read_verified_library(so_path, decl.model_identifier, token)?;
-    let entries = [
+    let entries = fmu_entries(
+        xml,
+        library_path_fmi3(decl),
+        library,
+        index_html_fmi3(decl, token, doc_extra),
+    );
+    write_zip_atomically(out, &entries, zip_time(generation))
+}
+
+/// The three files of an FMU of either version, with their Unix modes.
+fn fmu_entries(
+    xml: String,
+    library_path: String,
+    library: Vec<u8>,
+    index_html: String,
+) -> [Entry; 3] {
+    [
         Entry {
             path: "modelDescription.xml".into(),
             bytes: xml.into_bytes(),
             mode: 0o644,
         },
         Entry {
-            path: library_path_fmi3(decl),
+            path: library_path,
             bytes: library,
             mode: 0o755,
         },
         Entry {
             path: "documentation/index.html".into(),
-            bytes: index_html_fmi3(decl, token, doc_extra).into_bytes(),
+            bytes: index_html.into_bytes(),
             mode: 0o644,
         },
-    ];
-    write_zip_atomically(out, &entries, zip_time(generation))
+    ]
 }
 
 /// Where FMI 3.0 masters look for the Linux x86_64 binary (FMI 3.0 §2.5.1.4: `<arch>-<os>`).
