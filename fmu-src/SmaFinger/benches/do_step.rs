@@ -98,16 +98,16 @@ impl Which {
 
 type Instance = *mut c_void;
 
-/// The newest modification time of the files under `dir` whose names end in one of `exts`.
-fn newest(dir: &Path, exts: &[&str], newest_so_far: &mut Option<(SystemTime, PathBuf)>) {
+/// The newest modification time of the `.rs` files under `dir`, with the file.
+fn newest(dir: &Path, newest_so_far: &mut Option<(SystemTime, PathBuf)>) {
     let Ok(entries) = std::fs::read_dir(dir) else {
         return;
     };
     for entry in entries.flatten() {
         let path = entry.path();
         if path.is_dir() {
-            newest(&path, exts, newest_so_far);
-        } else if exts.iter().any(|e| path.to_string_lossy().ends_with(e))
+            newest(&path, newest_so_far);
+        } else if path.extension().is_some_and(|e| e == "rs")
             && let Ok(modified) = entry.metadata().and_then(|m| m.modified())
             && newest_so_far.as_ref().is_none_or(|(t, _)| modified > *t)
         {
@@ -147,15 +147,12 @@ fn library(name: &str) -> PathBuf {
     let built = std::fs::metadata(&path)
         .and_then(|m| m.modified())
         .expect("library mtime");
+    // Only the sources: cargo relinks the library whenever one of them changes, so after
+    // the build command the check passes (a manifest or lock file edit may not relink it).
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let mut src = None;
     for krate in LIBRARY_SOURCES {
-        let dir = root.join("fmu-src").join(krate);
-        newest(&dir.join("src"), &[".rs"], &mut src);
-        newest_file(&dir.join("Cargo.toml"), &mut src);
-    }
-    for file in ["Cargo.toml", "Cargo.lock"] {
-        newest_file(&root.join(file), &mut src);
+        newest(&root.join("fmu-src").join(krate).join("src"), &mut src);
     }
     if let Some((changed, file)) = src
         && changed > built
@@ -167,14 +164,6 @@ fn library(name: &str) -> PathBuf {
         );
     }
     path
-}
-
-fn newest_file(file: &Path, newest_so_far: &mut Option<(SystemTime, PathBuf)>) {
-    if let Ok(modified) = std::fs::metadata(file).and_then(|m| m.modified())
-        && newest_so_far.as_ref().is_none_or(|(t, _)| modified > *t)
-    {
-        *newest_so_far = Some((modified, file.to_path_buf()));
-    }
 }
 
 type Fmi2Instantiate = unsafe extern "C" fn(

@@ -167,6 +167,7 @@ fn call<M: Model, R: Into<Success>>(
 /// # Safety
 /// If `n > 0` and `p` is non-NULL, `p` points to `n` initialized `T` valid for `'a` (the
 /// master's arrays are valid for the duration of the call).
+#[inline]
 unsafe fn slice_in<'a, T>(p: *const T, n: usize, what: &str) -> Answer<&'a [T]> {
     if n == 0 {
         return Ok(&[]);
@@ -181,6 +182,7 @@ unsafe fn slice_in<'a, T>(p: *const T, n: usize, what: &str) -> Answer<&'a [T]> 
 /// # Safety
 /// If `n > 0` and `p` is non-NULL, `p` points to `n` writable `T` valid for `'a` that nothing
 /// else references during the call.
+#[inline]
 unsafe fn slice_out<'a, T>(p: *mut T, n: usize, what: &str) -> Answer<&'a mut [T]> {
     if n == 0 {
         return Ok(&mut []);
@@ -190,23 +192,27 @@ unsafe fn slice_out<'a, T>(p: *mut T, n: usize, what: &str) -> Answer<&'a mut [T
     Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
 }
 
+/// Inlined, with the messages out of line: every Get/Set passes two arrays through here, and
+/// a call plus a `Result` through memory per array showed up in the per-step instruction count.
+#[inline]
 fn check_array<T>(p: *const T, n: usize, what: &str) -> Answer {
-    if p.is_null() {
-        return Err(Failure::error(format!(
-            "{what} is NULL, but its length is {n}"
-        )));
-    }
-    if !p.is_aligned() {
-        return Err(Failure::error(format!(
-            "{what} is not aligned for its type"
-        )));
-    }
-    if n > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
-        return Err(Failure::error(format!(
-            "{what} has an impossible length {n}"
-        )));
+    if p.is_null() || !p.is_aligned() || n > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
+        return Err(bad_array(p, n, what));
     }
     Ok(())
+}
+
+/// Why `check_array` refused `p` with length `n`.
+#[cold]
+#[inline(never)]
+fn bad_array<T>(p: *const T, n: usize, what: &str) -> Failure {
+    Failure::error(if p.is_null() {
+        format!("{what} is NULL, but its length is {n}")
+    } else if !p.is_aligned() {
+        format!("{what} is not aligned for its type")
+    } else {
+        format!("{what} has an impossible length {n}")
+    })
 }
 
 /// Writes an output scalar.

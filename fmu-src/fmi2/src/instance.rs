@@ -68,6 +68,59 @@ pub fn same_time(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0)
 }
 
+/// Value references below this are looked up in a table indexed by vr (2 bytes per vr, so at
+/// most 8 KiB per instance); a declaration with a larger one falls back to binary search.
+const DENSE_VR_LIMIT: u32 = 4096;
+
+/// Where each value reference's variable sits in a model's TABLE. Every fmi2Set* looks each
+/// value reference up, so this is on a master's per-step path: the dense form is one bounds
+/// check and one load, against ~5 dependent compare-and-branch rounds of a binary search
+/// over SmaFinger's 32 variables (measured with the SmaFinger bench's `--callgrind` mode).
+#[derive(Debug)]
+enum VrIndex {
+    /// TABLE index by vr, `u16::MAX` where no variable has that vr
+    Dense(Box<[u16]>),
+    /// `(vr, TABLE index)` sorted by vr
+    Sorted(Box<[(u32, usize)]>),
+}
+
+impl VrIndex {
+    fn new(table: &[Variable]) -> VrIndex {
+        let max_vr = table.iter().map(|v| v.vr).max();
+        match max_vr {
+            Some(max) if max < DENSE_VR_LIMIT && table.len() < usize::from(u16::MAX) => {
+                let mut dense = vec![u16::MAX; max as usize + 1].into_boxed_slice();
+                for (i, v) in table.iter().enumerate() {
+                    // i < u16::MAX (checked above)
+                    dense[v.vr as usize] = i as u16;
+                }
+                VrIndex::Dense(dense)
+            }
+            _ => {
+                let mut sorted: Vec<(u32, usize)> =
+                    table.iter().enumerate().map(|(i, v)| (v.vr, i)).collect();
+                sorted.sort_unstable();
+                VrIndex::Sorted(sorted.into_boxed_slice())
+            }
+        }
+    }
+
+    /// The TABLE index of `vr`'s variable.
+    #[inline]
+    fn find(&self, vr: u32) -> Option<usize> {
+        match self {
+            VrIndex::Dense(dense) => match dense.get(vr as usize) {
+                Some(&i) if i != u16::MAX => Some(usize::from(i)),
+                _ => None,
+            },
+            VrIndex::Sorted(sorted) => {
+                let i = sorted.binary_search_by_key(&vr, |e| e.0).ok()?;
+                Some(sorted[i].1)
+            }
+        }
+    }
+}
+
 /// One FMU instance.
 pub struct Instance<M: Model> {
     pub(crate) state: State,
@@ -84,8 +137,8 @@ pub struct Instance<M: Model> {
     /// the last step ended in [`StepOutcome::Terminate`] (answered by
     /// `fmi2GetBooleanStatus(fmi2Terminated)`); cleared when the state changes otherwise
     pub(crate) terminate_requested: bool,
-    /// `(vr, index into TABLE)`, sorted by vr
-    index: Vec<(u32, usize)>,
+    /// where each value reference's variable sits in TABLE
+    index: VrIndex,
     resource_dir: Option<PathBuf>,
     pub(crate) fmu_states: FmuStates,
 }
@@ -96,12 +149,7 @@ impl<M: Model> Instance<M> {
     /// compile time).
     pub fn new(resource_location: Option<&str>, log: &Logger) -> Result<Instance<M>, String> {
         crate::check::check_model::<M>()?;
-        let mut index: Vec<(u32, usize)> = <M::Vars as Variables>::TABLE
-            .iter()
-            .enumerate()
-            .map(|(i, v)| (v.vr, i))
-            .collect();
-        index.sort_unstable();
+        let index = VrIndex::new(<M::Vars as Variables>::TABLE);
         let resource_dir = match resource_location.map(crate::uri::resource_dir) {
             None => None,
             Some(Ok(dir)) => dir,
@@ -149,8 +197,7 @@ impl<M: Model> Instance<M> {
     }
 
     fn variable(&self, vr: u32) -> Option<&'static Variable> {
-        let i = self.index.binary_search_by_key(&vr, |e| e.0).ok()?;
-        Some(&<M::Vars as Variables>::TABLE[self.index[i].1])
+        <M::Vars as Variables>::TABLE.get(self.index.find(vr)?)
     }
 
     /// Why `vr` cannot be read or written as a `K`.
@@ -489,6 +536,7 @@ impl Kind for f64 {
     fn set<V: Variables>(vars: &mut V, vr: u32, value: f64) -> bool {
         vars.set_real(vr, value)
     }
+    #[inline]
     fn check_value(ty: &VarType, value: f64) -> Result<(), String> {
         if !value.is_finite() {
             return Err(format!("{value} is not a finite number"));
@@ -571,7 +619,49 @@ impl Kind for bool {
 
 #[cfg(test)]
 mod tests {
-    use super::same_time;
+    use super::{DENSE_VR_LIMIT, VrIndex, same_time};
+    use crate::decl::{Causality, Dependencies, VarType, Variability, Variable};
+
+    fn var(vr: u32) -> Variable {
+        Variable {
+            name: "x",
+            vr,
+            description: "",
+            causality: Causality::Local,
+            variability: Variability::Continuous,
+            initial: None,
+            ty: VarType::Boolean { start: None },
+            dependencies: Dependencies::All,
+        }
+    }
+
+    #[test]
+    fn both_index_forms_find_every_declared_vr_and_nothing_else() {
+        // small vrs: the dense table; one vr at the limit: binary search
+        for vrs in [vec![7, 0, 3, 200], vec![7, 0, 3, DENSE_VR_LIMIT]] {
+            let table: Vec<Variable> = vrs.iter().map(|&vr| var(vr)).collect();
+            let index = VrIndex::new(&table);
+            assert_eq!(
+                matches!(index, VrIndex::Dense(_)),
+                vrs.iter().all(|&vr| vr < DENSE_VR_LIMIT)
+            );
+            for (i, &vr) in vrs.iter().enumerate() {
+                assert_eq!(index.find(vr), Some(i), "vr {vr}");
+            }
+            for vr in [
+                1,
+                2,
+                4,
+                199,
+                201,
+                DENSE_VR_LIMIT - 1,
+                DENSE_VR_LIMIT + 1,
+                u32::MAX,
+            ] {
+                assert_eq!(index.find(vr), None, "vr {vr} is not declared");
+            }
+        }
+    }
 
     #[test]
     fn time_tolerance_accepts_rounding_and_rejects_skips() {
