@@ -35,7 +35,10 @@ def test_last_table_takes_the_final_markdown_table_of_a_command_output():
 def test_every_readme_section_holds_a_table():
     text = README.read_text(encoding="utf-8")
     names = re.findall(r"<!-- table:([\w-]+)", text)
-    assert {"three-fmu-loop", "finger-step", "lmi-bench", "fuzz", "memcheck", "soak"} <= set(names)
+    assert {
+        "three-fmu-loop", "finger-step", "finger-step-instructions", "lmi-bench", "fuzz", "memcheck",
+        "soak",
+    } <= set(names)
     for name in names:
         lines = section(text, name).splitlines()
         assert len(lines) >= 3 and all(line.startswith("|") for line in lines), (
