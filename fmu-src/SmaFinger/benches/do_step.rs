@@ -149,7 +149,10 @@ fn library(name: &str) -> PathBuf {
         .expect("library mtime");
     // Only the sources: cargo relinks the library whenever one of them changes, so after
     // the build command the check passes (a manifest or lock file edit may not relink it).
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .canonicalize()
+        .expect("workspace root");
     let mut src = None;
     for krate in LIBRARY_SOURCES {
         newest(&root.join("fmu-src").join(krate).join("src"), &mut src);
