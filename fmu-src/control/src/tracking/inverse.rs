@@ -6,19 +6,18 @@
 //! - cooling to T_M(ξ*) = M_s − ln(1 − ξ*) / k_M raises ξ to ξ* (and no further);
 //! - any temperature in the band (T_M(ξ), T_A(ξ)) holds ξ.
 //!
-//! The static map φ_eq(T, ξ) (the finger's equilibrium) is inverted by bisection: in ξ for a
+//! The static map φ_eq(T, ξ) (the finger's equilibrium, by Newton: statics.rs) is inverted
+//! by a bracketed search (Illinois regula falsi, [`solve_increasing`]): in ξ for a
 //! transformation, in T for a hold (at fixed ξ the angle still moves with T through thermal
-//! expansion, ≈0.02°/°C, which the hold uses as a fine adjustment).
+//! expansion, ≈0.02°/°C, which the hold uses as a fine adjustment). Each search stops at
+//! 2⁻⁴⁰ of its bracket, far below any angle the plant resolves.
 
-use sma_physics::{Model, Params};
+use sma_physics::Params;
 
 use super::kinetics::Kinetics;
+use super::statics::{StaticMap, solve_increasing};
 
-/// Bisection steps of the outer (ξ) and hold (T) searches: 2⁻⁴⁰ of the interval is far below
-/// any angle the plant resolves, and the fixed count keeps the work per sample constant.
-const STEPS: usize = 40;
-
-/// Angle error below which a target counts as held, deg: keeps bisection round-off from
+/// Angle error below which a target counts as held, deg: keeps search round-off from
 /// asking for a transformation of a few ULPs of ξ.
 const HOLD_TOLERANCE_DEG: f64 = 1e-6;
 
@@ -36,7 +35,7 @@ pub enum Move {
 /// The static finger map of one parameter set with the command limits and the hold margin.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Inverse {
-    model: Model,
+    map: StaticMap,
     /// command limits, °C
     t_min: f64,
     t_max: f64,
@@ -48,7 +47,7 @@ impl Inverse {
     /// From a validated parameter set, the command limits (°C) and the hold margin (°C).
     pub fn new(p: &Params, t_min: f64, t_max: f64, margin: f64) -> Inverse {
         Inverse {
-            model: Model::new(p),
+            map: StaticMap::new(p),
             t_min,
             t_max,
             margin,
@@ -73,28 +72,13 @@ impl Inverse {
 
     /// Static angle at temperature `t` (°C) and fraction `xi`, deg.
     pub fn phi_eq(&self, t: f64, xi: f64) -> f64 {
-        self.model.equilibrium(t, xi).to_degrees()
+        self.map.phi_deg(t, xi)
     }
 
     /// ξ whose static angle at `t` (°C) is `phi` (deg), in [0, 1]: what a measured angle says
     /// about the plant's fraction.
     pub fn xi_at(&self, t: f64, phi: f64) -> f64 {
-        let (mut a, mut b) = (0.0, 1.0);
-        if self.phi_eq(t, a) >= phi {
-            return a;
-        }
-        if self.phi_eq(t, b) <= phi {
-            return b;
-        }
-        for _ in 0..STEPS {
-            let m = 0.5 * (a + b);
-            if self.phi_eq(t, m) < phi {
-                a = m;
-            } else {
-                b = m;
-            }
-        }
-        0.5 * (a + b)
+        solve_increasing(|x| self.phi_eq(t, x), 0.0, 1.0, phi)
     }
 
     /// Angle held at the middle of the band after a transformation to `xi`, deg.
@@ -110,56 +94,26 @@ impl Inverse {
         let (xi_min, xi_max) = (k.xi_heating(self.t_max), k.xi_cooling(self.t_min));
         if phi_ref < phi_top - HOLD_TOLERANCE_DEG && xi > xi_min {
             // Lift: ξ must fall. Find ξ* in [ξ_min, ξ] held at φ_ref after the move.
-            let x = self.bisect_xi(k, xi_min, xi, phi_ref);
+            let x = self.search_xi(k, xi_min, xi, phi_ref);
             let t = k.t_heat(x).min(self.t_max);
             return Move::Heat { t, xi: x };
         }
         if phi_ref > phi_bottom + HOLD_TOLERANCE_DEG && xi < xi_max {
-            let x = self.bisect_xi(k, xi, xi_max, phi_ref);
+            let x = self.search_xi(k, xi, xi_max, phi_ref);
             let t = k.t_cool(x).max(self.t_min);
             return Move::Cool { t, xi: x };
         }
-        Move::Hold(self.bisect_t(lo, hi, xi, phi_ref))
+        Move::Hold(self.search_t(lo, hi, xi, phi_ref))
     }
 
     /// ξ in [a, b] whose band-middle angle is `phi_ref` (the angle rises with ξ).
-    fn bisect_xi(&self, k: &Kinetics, a: f64, b: f64, phi_ref: f64) -> f64 {
-        let (mut a, mut b) = (a, b);
-        if self.phi_held(k, a) >= phi_ref {
-            return a;
-        }
-        if self.phi_held(k, b) <= phi_ref {
-            return b;
-        }
-        for _ in 0..STEPS {
-            let m = 0.5 * (a + b);
-            if self.phi_held(k, m) < phi_ref {
-                a = m;
-            } else {
-                b = m;
-            }
-        }
-        0.5 * (a + b)
+    fn search_xi(&self, k: &Kinetics, a: f64, b: f64, phi_ref: f64) -> f64 {
+        solve_increasing(|x| self.phi_held(k, x), a, b, phi_ref)
     }
 
     /// Temperature in [lo, hi] holding `xi` at `phi_ref` (the angle rises with T), °C.
-    fn bisect_t(&self, lo: f64, hi: f64, xi: f64, phi_ref: f64) -> f64 {
-        let (mut a, mut b) = (lo, hi);
-        if self.phi_eq(a, xi) >= phi_ref {
-            return a;
-        }
-        if self.phi_eq(b, xi) <= phi_ref {
-            return b;
-        }
-        for _ in 0..STEPS {
-            let m = 0.5 * (a + b);
-            if self.phi_eq(m, xi) < phi_ref {
-                a = m;
-            } else {
-                b = m;
-            }
-        }
-        0.5 * (a + b)
+    fn search_t(&self, lo: f64, hi: f64, xi: f64, phi_ref: f64) -> f64 {
+        solve_increasing(|t| self.phi_eq(t, xi), lo, hi, phi_ref)
     }
 }
 

@@ -14,7 +14,7 @@
 //!    is moved past the temperature that failed. That is the branch memory, learnt.
 //! 3. **Inverse (Smith predictor).** From the undelayed copy's ξ (all commands so far, the
 //!    delay outside the loop) the closed-form inverse says lift (heat to T_A(ξ*)), lower
-//!    (cool to T_M(ξ*)) or hold (a temperature inside the band, by bisection, so that thermal
+//!    (cool to T_M(ξ*)) or hold (a temperature inside the band, by a bracketed search, so that thermal
 //!    expansion puts the finger at φ_ref). After a move the command stays on the branch for
 //!    `dwell` s, then goes to the hold in the middle of the band.
 //! 4. **Feedback.** While on a branch (a move and its dwell), a PID with gains scheduled over
@@ -29,6 +29,7 @@ mod inverse;
 mod kinetics;
 mod model;
 pub mod schedule;
+mod statics;
 
 use std::fmt;
 
