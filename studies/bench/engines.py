@@ -6,6 +6,9 @@ closed_loop.py, a fresh fmpy-scripted loop per run):
 - fmpy_master, libcosim_master, ecos_master: the project's scripted masters, fresh per run;
 - container + simulate_fmu: the sweep's container FMU run by fmpy.simulate_fmu, fresh per run;
 - sweep fmpy / sweep container: sma-sweep's loops, instances reused (fmi2Reset), as on a worker.
+All engines take their start values from the one system definition (the study's resolved
+starts, sma_sweep/systems.py); the largest deviation from the reference is printed and
+asserted below MAX_DEVIATION_DEG.
 Part 2, a study of --samples draws on a LocalCluster of 1 worker, then of 2 workers.
 
 Prints Markdown tables ready to paste. The machine may be shared: the figures of one
@@ -42,6 +45,10 @@ engine = "{engine}"
 "finger.delay" = {{ dist = "uniform", low = 0.3, high = 0.5 }}
 """
 A_S, DELAY, PHI_REF = 66.0, 0.45, 10.0
+# All engines run the same system, so they agree to round-off: libcosim's nanosecond clock
+# moves h by ≤ 2.3e-15 s (tests/cosim/bounds.py; 4e-13 deg measured with tracking), the
+# others are exact. A start value the bench forgot shows as degrees (5.44 deg before).
+MAX_DEVIATION_DEG = 1e-6
 
 
 def load(tmp, dist, engine, samples):
@@ -70,14 +77,15 @@ def per_run_table(dist, runs, tmp):
     from cosim.fmpy_master import Component, Connection
     from fmpy import simulate_fmu
 
-    finger = {"phi0": 32.0, "T_phi0": 23.0, "T_wire0": 23.0, "A_s": A_S, "delay": DELAY}
-    components = [Component("pid", os.path.join(dist, "SmaPid.fmu"), {"phi_ref": PHI_REF}),
-                  Component("finger", os.path.join(dist, "SmaFinger.fmu"), finger)]
-    connections = [Connection("pid", "T_cmd", "finger", "T_wire"), Connection("finger", "phi", "pid", "phi")]
-    record = [("finger", "phi"), ("pid", "T_cmd")]
-
     values = {"finger.A_s": A_S, "finger.delay": DELAY}
     s = load(tmp, dist, "container", 1)
+    # Every engine runs the one system: the study's resolved start values (sma_sweep.systems'
+    # defaults, the tracking PID's internal finger mirrored from the plant's) plus this run's
+    # values, never a second hand-written copy.
+    starts = run_starts(s, values)
+    components = [Component(c, os.path.join(dist, fmu), starts[c]) for c, fmu in s.system.fmus.items()]
+    connections = [Connection(c.src, c.src_var, c.dst, c.dst_var) for c in s.system.connections]
+    record = [("finger", "phi"), ("pid", "T_cmd")]
     fmu = os.path.join(tmp, "container.fmu")
     with open(fmu, "wb") as f:
         f.write(container_fmu.build(s))
@@ -97,13 +105,13 @@ def per_run_table(dist, runs, tmp):
         first[engine] = time.perf_counter() - t0
 
     engines = {
-        "fmpy_master (reference)": lambda: closed_loop(dist, PHI_REF, 20.0, 1e-3,
-                                                       finger_start={"A_s": A_S, "delay": DELAY})["finger.phi"],
+        "fmpy_master (reference)": lambda: closed_loop(dist, PHI_REF, 20.0, 1e-3, pid_start=starts["pid"],
+                                                       finger_start=starts["finger"])["finger.phi"],
         "libcosim_master": lambda: libcosim_master.simulate(components, connections, 20.0, 1e-3, record)["finger.phi"],
         "ecos_master": lambda: ecos_master.simulate(components, connections, 20.0, 1e-3, record)["finger.phi"],
         "container + simulate_fmu": lambda: simulate_fmu(
             fmu, stop_time=20.0, output_interval=1e-3, output=["phi"],
-            start_values={"finger.A_s": A_S, "finger.delay": DELAY})["phi"],
+            start_values=values)["phi"],
         "sweep fmpy (reused instances)": lambda: loops["fmpy"].run(values)[0],
         "sweep container (reused instances)": lambda: loops["container"].run(values)[0],
     }
@@ -118,17 +126,33 @@ def per_run_table(dist, runs, tmp):
     print("| engine | median s per run | runs/s per core | speed-up vs fmpy_master (median of rounds) "
           "| first run (set-up included) | max abs(phi - reference), deg |")
     print("|---|---:|---:|---:|---:|---:|")
+    deviations = {}
     for name, t in times.items():
         med = statistics.median(t)
         ratio = statistics.median(b / x for b, x in zip(times[base_name], t))
         phi = np.asarray(results[name])
         diff = float(np.max(np.abs(phi - reference))) if len(phi) == len(reference) else float("nan")
+        deviations[name] = diff
         engine = name.split()[1] if name.startswith("sweep") else None
         first_txt = f"{first[engine]:.3f} s" if engine in first else "(every run fresh)"
         print(f"| {name} | {med:.3f} | {1 / med:.1f} | {ratio:.1f}x | {first_txt} | {diff:.3g} |")
     print(f"\nThe container's own C loop, one fmi2DoStep(0, 20 s) = 20000 internal steps, nothing "
           f"recorded: median {statistics.median(c_loop) * 1e3:.1f} ms of {runs}")
+    worst = max(deviations, key=lambda n: (np.isnan(deviations[n]), deviations[n]))
+    print(f"Max deviation from the reference over all engines: {deviations[worst]:.3g} deg ({worst})")
+    bad = {n: d for n, d in deviations.items() if not d <= MAX_DEVIATION_DEG}
+    assert not bad, f"engines that do not run the reference's system (> {MAX_DEVIATION_DEG} deg): {bad}"
     return base
+
+
+def run_starts(s, values):
+    """Component -> {variable: start value} of one run: the study's resolved start values with
+    the run's values ("component.variable") on top."""
+    starts = {c: dict(v) for c, v in s.starts.items()}
+    for key, value in values.items():
+        component, variable = key.split(".", 1)
+        starts.setdefault(component, {})[variable] = value
+    return starts
 
 
 def container_c_loop(loop):
