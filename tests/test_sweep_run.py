@@ -208,6 +208,34 @@ def test_a_worker_killed_mid_study_loses_and_doubles_nothing(small):
     assert (tmp / "killed" / output.RESULTS).read_bytes() == one
 
 
+def test_a_sample_that_kills_its_worker_fails_alone_and_the_study_goes_on(small):
+    # sample 5 ends its worker process (os._exit in the worker, the test hook of
+    # batch.run_batch) every time it runs: dask gives up on its batch (KilledWorker); the
+    # batch's other samples are re-run one by one and only sample 5 is lost. One allowed
+    # failure instead of dask's 3 keeps the worker restarts (2 + 2) short.
+    import dask
+
+    path, one, tmp = small
+    s = study.load(path)
+    with dask.config.set({"distributed.scheduler.allowed-failures": 1}):
+        outcome = execute.run(s, workers=1, progress=False, batch_size=4, crash_sample=5)
+    assert sorted(outcome.rows) == list(range(8))
+    assert outcome.timing["batches_killed"] >= 1
+    crashed = outcome.rows[5]
+    assert crashed["success"] is False and np.isnan(crashed["final_error"])
+    assert "worker process died 2 times running this sample alone" in crashed["error"]
+    assert "KilledWorker" in crashed["error"]
+    assert np.isnan(outcome.trajectories[5]).all()
+    output.write(s, outcome, tmp / "crashed")
+    df = pd.read_parquet(tmp / "crashed" / output.RESULTS)
+    ref = pd.read_parquet(tmp / "one" / output.RESULTS)
+    assert list(df["sample"]) == list(range(8))
+    good = df["sample"] != 5
+    # every other sample, its batch mates included, as in the undisturbed study
+    pd.testing.assert_frame_equal(df[good].reset_index(drop=True), ref[good].reset_index(drop=True))
+    assert df.loc[~good, "error"].str.contains("KilledWorker").all()
+
+
 def test_an_fmu_error_fails_its_run_and_the_study_goes_on(dist, tmp_path):
     # zeta has min = 0: a negative draw is refused by SmaFinger's fmi2SetReal (fmi2Error)
     path = write_study(tmp_path, """

@@ -2,10 +2,12 @@
 
 One loop per (bundle, thread), created on first use: the FMUs are instantiated once per
 worker thread and reset between runs. A run an FMU refuses is recorded as failed with its
-message, and the batch goes on.
+message, and the batch goes on. A run that kills the worker process takes the batch with it;
+execute.py re-runs that batch's samples one by one and records the culprit with `crashed`.
 """
 
 import math
+import os
 import threading
 import time
 
@@ -66,20 +68,36 @@ def run_one(spec, loop, sample_id, values):
     return row, phi[::spec.record_every].copy()
 
 
-def run_batch(spec, batch):
-    """Runs [(sample id, values)]; returns {"rows", "trajectories", "seconds", "setup_s"}."""
+def crashed(spec, sample_id, error):
+    """The result of a batch of one sample whose run killed its worker process: a failed row
+    with `error`, a NaN trajectory, no timing."""
+    row = {"sample": sample_id} | metrics.failed() | {"error": error}
+    return {"rows": [row], "trajectories": np.full((1, n_points(spec)), math.nan), "seconds": 0.0,
+            "first_run_s": None, "crashed": True}
+
+
+def n_points(spec):
+    return spec.n_steps // spec.record_every + 1
+
+
+def run_batch(spec, batch, crash_sample=None):
+    """Runs [(sample id, values)]; returns {"rows", "trajectories", "seconds", "first_run_s"}.
+
+    `crash_sample` is a test hook: the worker process exits (os._exit, as a segfaulting FMU
+    would end it) when it reaches that sample id."""
     start = time.perf_counter()
     loop = _loop(spec)
     fresh = loop.runs == 0
     rows, trajectories = [], []
-    n_points = spec.n_steps // spec.record_every + 1
     for i, (sample_id, values) in enumerate(batch):
+        if crash_sample is not None and sample_id == crash_sample:
+            os._exit(70)
         t0 = time.perf_counter()
         row, phi = run_one(spec, loop, sample_id, values)
         if i == 0 and fresh:
             first_run = time.perf_counter() - t0
         rows.append(row)
-        trajectories.append(phi if phi is not None else np.full(n_points, math.nan))
+        trajectories.append(phi if phi is not None else np.full(n_points(spec), math.nan))
     seconds = time.perf_counter() - start
     return {"rows": rows, "trajectories": np.array(trajectories), "seconds": seconds,
-            "first_run_s": first_run if fresh else None}
+            "first_run_s": first_run if fresh else None, "crashed": False}
