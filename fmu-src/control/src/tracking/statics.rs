@@ -8,8 +8,9 @@
 //! is strictly increasing (validation demands κ·min(E)·δ/L_w > τ_g) and convex on
 //! [−π/2, π/2] (−cos is), so from a point right of the root every Newton step stays right of
 //! it and the iterates fall monotonically; a first tangent from the left end lands right of
-//! the root. The iteration stops when f ≤ 0 or the step no longer moves φ: the root to a
-//! few ULPs, from a start that depends only on (T, ξ), hence bit-reproducible.
+//! the root. The iteration stops after a step below 1e-9 rad (quadratic convergence leaves
+//! < 1e-18 rad), or when f ≤ 0 or φ stops moving: the root to a few ULPs, from a start that
+//! depends only on (T, ξ), hence bit-reproducible.
 
 use std::f64::consts::FRAC_PI_2;
 
@@ -18,6 +19,9 @@ use sma_physics::{Model, Params};
 /// Most Newton steps of one equilibrium (it converges in ≈4; the cap only bounds the work
 /// if round-off stalls the monotone descent).
 const NEWTON_MAX: usize = 50;
+
+/// A Newton step at most this long (rad) is the last: the next would be below round-off.
+const NEWTON_LAST_STEP: f64 = 1e-9;
 
 /// Most evaluations of one bracketed search (Illinois converges in ≈6–12).
 const SEARCH_MAX: usize = 100;
@@ -72,17 +76,19 @@ impl StaticMap {
         if lo.is_nan() || lo >= hi {
             return if lo.is_nan() { f64::NAN } else { hi };
         }
-        let (f_hi, _) = self.lift_and_slope(hi, t, xi);
-        if f_hi <= 0.0 {
-            return hi;
-        }
         let (f_lo, s_lo) = self.lift_and_slope(lo, t, xi);
         if f_lo >= 0.0 {
+            // the lift grows with φ, so it is positive at π/2 too
             return lo;
         }
-        // the tangent at the left end crosses zero right of the root (convexity)
+        // The tangent at the left end crosses zero right of the root (convexity): if that is
+        // still below π/2, so is the root, and the lift at π/2 need not be looked at.
         let mut x = lo - f_lo / s_lo;
         if !(x > lo && x < hi) {
+            let (f_hi, _) = self.lift_and_slope(hi, t, xi);
+            if f_hi <= 0.0 {
+                return hi;
+            }
             x = hi;
         }
         let (mut a, mut b) = (lo, hi);
@@ -98,6 +104,11 @@ impl StaticMap {
                 b = x;
             }
             let mut next = x - f / s;
+            if f > 0.0 && x - next <= NEWTON_LAST_STEP && next > a {
+                // quadratic convergence: this step leaves an error of order
+                // (τ_g / 2 κ E δ/L_w)·step² < 1e-18 rad, below the ULP of φ
+                return next;
+            }
             if !(next > a && next < b) {
                 // only round-off or a NaN gets here: fall back to the bracket's middle
                 next = 0.5 * (a + b);
