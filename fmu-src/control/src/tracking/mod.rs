@@ -40,7 +40,7 @@ pub use kinetics::Kinetics;
 pub use model::{HeatPath, InternalModel, MAX_PENDING};
 pub use schedule::{Gains, SchedulePoint, gains_at};
 
-/// Most samples one step may run (≈6 µs each, 10 µs at p99, so ≤ 0.1 s of work; 100 s at 10 ms samples):
+/// Most samples one step may run (≈2 µs each, 3.4 µs at p99, so ≈0.03 s of work; 100 s at 10 ms samples):
 /// a longer step is refused before any sample, as the PID's (`pid::MAX_SAMPLES_PER_STEP`,
 /// larger there because its sample costs 0.04 µs).
 pub const MAX_SAMPLES_PER_STEP: f64 = 1.0e4;
