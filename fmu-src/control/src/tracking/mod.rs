@@ -14,7 +14,7 @@
 //!    is moved past the temperature that failed. That is the branch memory, learnt.
 //! 3. **Inverse (Smith predictor).** From the undelayed copy's ξ (all commands so far, the
 //!    delay outside the loop) the closed-form inverse says lift (heat to T_A(ξ*)), lower
-//!    (cool to T_M(ξ*)) or hold (a temperature inside the band, by bisection, so that thermal
+//!    (cool to T_M(ξ*)) or hold (a temperature inside the band, by a bracketed search, so that thermal
 //!    expansion puts the finger at φ_ref). After a move the command stays on the branch for
 //!    `dwell` s, then goes to the hold in the middle of the band.
 //! 4. **Feedback.** While on a branch (a move and its dwell), a PID with gains scheduled over
@@ -29,6 +29,7 @@ mod inverse;
 mod kinetics;
 mod model;
 pub mod schedule;
+mod statics;
 
 use std::fmt;
 
@@ -39,7 +40,7 @@ pub use kinetics::Kinetics;
 pub use model::{HeatPath, InternalModel, MAX_PENDING};
 pub use schedule::{Gains, SchedulePoint, gains_at};
 
-/// Most samples one step may run (≈0.1 ms each, so ≈1 s of work; 100 s at 10 ms samples):
+/// Most samples one step may run (≈2 µs each, 3.4 µs at p99, so ≈0.03 s of work; 100 s at 10 ms samples):
 /// a longer step is refused before any sample, as the PID's (`pid::MAX_SAMPLES_PER_STEP`,
 /// larger there because its sample costs 0.04 µs).
 pub const MAX_SAMPLES_PER_STEP: f64 = 1.0e4;
