@@ -204,3 +204,29 @@ def test_what_travels_to_the_workers_is_plain_data(tmp_path, dist):
     root = bundle.unzip_all(files, str(tmp_path / "worker"))
     assert (tmp_path / "worker" / "finger.fmu" / "modelDescription.xml").is_file()
     assert root == str(tmp_path / "worker")
+
+
+def test_the_summary_table_prints_each_grid_point_from_summary_json():
+    from sma_sweep import table
+
+    def group(point, rate, settling, failed=0):
+        return {"point": point, "runs": 10, "success_rate": rate, "failed_runs": failed,
+                "metrics": {"settling_time": settling,
+                            "overshoot": {"p5": 0.0, "p50": 0.25, "p95": 1.5},
+                            "final_error": {"p5": 0.0, "p50": 0.0123, "p95": 0.1},
+                            "max_T_cmd": None}}
+
+    summary = {"runs": 20, "draws": 10, "grid_points": 2, "engine": "container",
+               "timing": {"workers": 2, "samples_per_s": 12.5, "per_run_s": 0.16},
+               "per_grid_point": [
+                   group({"pid.strategy": 1, "pid.phi_ref": 10.0}, 0.8,
+                         {"p5": 0.5, "p50": 1.25, "p95": 3.4}),
+                   group({"pid.strategy": 0, "pid.phi_ref": 20.0}, 0.0, None, failed=3)]}
+    lines = table.markdown(summary).splitlines()
+    assert lines[0] == ("20 runs (10 draws x 2 grid points), engine container, 2 workers: "
+                        "12.50 samples/s, 160.0 ms per run")
+    assert lines[2] == table.HEADER and lines[3] == table.RULE
+    assert lines[4] == ("| pid.strategy = 1, pid.phi_ref = 10 | 10 | 80.0% | 0.5 / 1.25 / 3.4 "
+                        "| 0.25 / 1.5 | 0.012 | 0 |")
+    assert lines[5] == ("| pid.strategy = 0, pid.phi_ref = 20 | 10 | 0.0% | - / - / - "
+                        "| 0.25 / 1.5 | 0.012 | 3 |")

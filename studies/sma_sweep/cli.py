@@ -2,13 +2,14 @@
 
     sma-sweep run STUDY.toml [--samples N] [--workers N | --scheduler tcp://HOST:PORT] [--out DIR]
     sma-sweep plot DIR
+    sma-sweep table DIR
 """
 
 import argparse
 import os
 import sys
 
-from . import execute, output, plots, study as study_mod
+from . import execute, output, plots, study as study_mod, table
 
 
 def failed(g):
@@ -43,6 +44,12 @@ def _plot(args):
     return 0
 
 
+def _table(args):
+    _, data, _ = output.read(args.dir)
+    print(table.markdown(data))
+    return 0
+
+
 def parser():
     p = argparse.ArgumentParser(prog="sma-sweep", description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="command", required=True)
@@ -62,6 +69,9 @@ def parser():
     plot = sub.add_parser("plot", help="redraw the plots of a finished study")
     plot.add_argument("dir", help="the study's output folder")
     plot.set_defaults(func=_plot)
+    tab = sub.add_parser("table", help="print a finished study's summary as a markdown table")
+    tab.add_argument("dir", help="the study's output folder")
+    tab.set_defaults(func=_table)
     return p
 
 
