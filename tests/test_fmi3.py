@@ -261,8 +261,13 @@ def test_misuse_is_answered_with_error_and_a_message(dist3, model):
         assert any("fmi3DoStep" in m and "stopTime" in m for _, _, m in rec.messages), rec.messages
         rec.messages.clear()
         with pytest.raises(FMICallException):
+            slave.enterEventMode()
+        assert any("not supported" in m and "hasEventMode" in m
+                   for _, _, m in rec.messages), rec.messages
+        rec.messages.clear()
+        with pytest.raises(FMICallException):
             slave.fmi3GetFMUState(slave.component, None)
-        assert any("not supported" in m for _, _, m in rec.messages), rec.messages
+        assert any("FMUState is NULL" in m for _, _, m in rec.messages), rec.messages
     finally:
         slave.freeInstance()
 
@@ -279,3 +284,59 @@ def test_time_reads_the_communication_point(dist3):
     finally:
         slave.terminate()
         slave.freeInstance()
+
+
+# (start values, input, first drive, second drive, outputs): SmaPid runs its default
+# strategy, tracking (the hysteresis-aware inverse on an internal finger).
+STATE_RUNS = {
+    "SmaFinger": ({}, "T_wire", 91.5, 60.0, ("phi", "xi", "sigma", "force")),
+    "SmaPid": ({"phi_ref": 10.0}, "phi", 15.0, 8.0, ("T_cmd", "T_ff")),
+    "SmaWireThermal": ({}, "current", 0.2, 0.1, ("T_wire", "resistance", "power", "i_wire")),
+}
+
+
+def started_slave(dist3, model, start):
+    slave, md = open_slave(dist3, model, recorder=Recorder())
+    slave.enterInitializationMode(startTime=0.0)
+    for name, value in start.items():
+        slave.setFloat64([vr_of(md, name)], [value])
+    slave.exitInitializationMode()
+    return slave, md
+
+
+def drive_and_record(slave, md, name, value, t0, n, outputs, h=1e-3):
+    slave.setFloat64([vr_of(md, name)], [value])
+    vrs = [vr_of(md, o) for o in outputs]
+    rows = []
+    for k in range(n):
+        slave.doStep(t0 + k * h, h)
+        rows.append(tuple(slave.getFloat64(vrs)))
+    return rows
+
+
+def test_fmu_state_serialize_deserialize_continue_is_bit_for_bit(dist3, model):
+    start, name, first, second, outputs = STATE_RUNS[model]
+    md = read_model_description(str(fmu3(dist3, model)))
+    assert md.coSimulation.canGetAndSetFMUstate and md.coSimulation.canSerializeFMUstate
+    a, md = started_slave(dist3, model, start)
+    b, _ = started_slave(dist3, model, start)
+    try:
+        drive_and_record(a, md, name, first, 0.0, 400, outputs)
+        state = a.getFMUState()
+        data = a.serializeFMUState(state)
+        # restore in the same instance: the same bits as the first continuation
+        after = drive_and_record(a, md, name, second, 0.4, 300, outputs)
+        a.setFMUState(state)
+        assert drive_and_record(a, md, name, second, 0.4, 300, outputs) == after
+        a.freeFMUState(state)
+        # and from the bytes in a fresh instance
+        restored = b.deserializeFMUState(data)
+        b.setFMUState(restored)
+        b.freeFMUState(restored)
+        assert drive_and_record(b, md, name, second, 0.4, 300, outputs) == after
+        assert after[0] != after[-1], "the run must move, or the comparison proves nothing"
+    finally:
+        a.terminate()
+        a.freeInstance()
+        b.terminate()
+        b.freeInstance()

@@ -166,13 +166,13 @@ fn decode<M: Model>(bytes: &[u8]) -> Result<Decoded<M>, String> {
 
 impl<M: Model> Instance<M> {
     /// `fmi2GetFMUstate`: a new snapshot, or `existing` overwritten.
-    pub(crate) fn get_fmu_state(&mut self, existing: *mut c_void) -> Answer<*mut c_void> {
+    pub fn get_fmu_state(&mut self, existing: *mut c_void) -> Answer<*mut c_void> {
         let bytes = encode(self);
         self.fmu_states.store(existing, bytes)
     }
 
     /// `fmi2SetFMUstate`: everything but the logging settings and the snapshots themselves.
-    pub(crate) fn set_fmu_state(&mut self, handle: *mut c_void, log: &Logger) -> Answer {
+    pub fn set_fmu_state(&mut self, handle: *mut c_void, log: &Logger) -> Answer {
         let decoded = decode::<M>(self.fmu_states.bytes(handle)?).map_err(Failure::error)?;
         self.state = decoded.state;
         self.dirty = decoded.dirty;
@@ -195,21 +195,22 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2FreeFMUstate`: NULL is a no-op.
-    pub(crate) fn free_fmu_state(&mut self, handle: *mut c_void) -> Answer {
+    pub fn free_fmu_state(&mut self, handle: *mut c_void) -> Answer {
         if handle.is_null() {
             return Ok(());
         }
         self.fmu_states.free(handle)
     }
 
-    pub(crate) fn serialized_fmu_state(&self, handle: *mut c_void) -> Answer<&[u8]> {
+    /// The serialized bytes of the snapshot `handle` names (`fmi2SerializeFMUstate`).
+    pub fn serialized_fmu_state(&self, handle: *mut c_void) -> Answer<&[u8]> {
         self.fmu_states.bytes(handle)
     }
 
     /// `fmi2DeSerializeFMUstate`: the bytes are fully decoded (so checked) before they are
     /// accepted, always into a new snapshot (spec 2.1.8: it "constructs a copy of the FMU
     /// state"; whatever `*FMUstate` held on entry is left alone).
-    pub(crate) fn deserialize_fmu_state(&mut self, bytes: &[u8]) -> Answer<*mut c_void> {
+    pub fn deserialize_fmu_state(&mut self, bytes: &[u8]) -> Answer<*mut c_void> {
         decode::<M>(bytes).map_err(Failure::error)?;
         self.fmu_states.store(std::ptr::null_mut(), bytes.to_vec())
     }

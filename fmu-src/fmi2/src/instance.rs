@@ -330,6 +330,27 @@ impl<M: Model> Instance<M> {
     /// `stepFailed` at the time the model reached (spec 4.2.3: the master may restore an FMU
     /// state and retry from `tc` with a smaller step).
     pub fn do_step(&mut self, tc: f64, h: f64) -> Answer<Success> {
+        match self.step(tc, h)? {
+            Stepped::Done(success) => Ok(success),
+            Stepped::Cut(cut) => {
+                let next = if cut.terminate {
+                    "the model asks to end the simulation there (fmi2Terminated = true)".to_string()
+                } else {
+                    format!(
+                        "restore an FMU state of t = {} and retry with a smaller step",
+                        cut.tc
+                    )
+                };
+                Err(Failure::discard(format!("{}; {next}", cut.describe())))
+            }
+        }
+    }
+
+    /// The version-independent part of a step: checks the times, runs the model and, when
+    /// the model stopped short, moves the instance to `stepFailed` at the time it reached.
+    /// The skins word the [`Cut`] for their standard (`fmi2DoStep`: [`Instance::do_step`];
+    /// `fmi3DoStep`: the FMI 3.0 skin, which then calls [`Instance::continue_after_discard`]).
+    pub fn step(&mut self, tc: f64, h: f64) -> Answer<Stepped> {
         if !(h > 0.0 && h.is_finite()) {
             return Err(Failure::error(format!(
                 "communicationStepSize = {h}; it must be positive and finite"
@@ -368,14 +389,14 @@ impl<M: Model> Instance<M> {
             StepOutcome::Ok => {
                 self.time = end;
                 self.last_successful_time = end;
-                return Ok(Success::Ok);
+                return Ok(Stepped::Done(Success::Ok));
             }
             StepOutcome::Warning(why) => {
                 self.time = end;
                 self.last_successful_time = end;
-                return Ok(Success::Warning(format!(
+                return Ok(Stepped::Done(Success::Warning(format!(
                     "the step from t = {tc} to {end}: {why}"
-                )));
+                ))));
             }
             StepOutcome::Discard { reached, why } => (reached, why, false),
             StepOutcome::Terminate { reached, why } => (reached, why, true),
@@ -391,14 +412,40 @@ impl<M: Model> Instance<M> {
         self.last_successful_time = reached;
         self.terminate_requested = terminate;
         self.state = State::StepFailed;
-        let next = if terminate {
-            "the model asks to end the simulation there (fmi2Terminated = true)".to_string()
-        } else {
-            format!("restore an FMU state of t = {tc} and retry with a smaller step")
-        };
-        Err(Failure::discard(format!(
-            "the step from t = {tc} to {end} was computed only up to t = {reached}: {why}; {next}"
-        )))
+        Ok(Stepped::Cut(Cut {
+            tc,
+            end,
+            reached,
+            why,
+            terminate,
+        }))
+    }
+
+    /// After a [`Cut`] that is not a request to terminate: back to `stepComplete` at the time
+    /// reached. FMI 3.0 has no stepFailed state: after fmi3Discard the instance stays in Step
+    /// Mode, so the next step starts at `lastSuccessfulTime` (or an FMU state is restored).
+    pub fn continue_after_discard(&mut self) {
+        if self.state == State::StepFailed && !self.terminate_requested {
+            self.state = State::StepComplete;
+        }
+    }
+
+    /// A call answered with an error that ends this instance's run (the skin's `Error`
+    /// state): only reads, FMU-state restore, Reset and FreeInstance remain.
+    pub fn enter_error(&mut self) {
+        if self.state != State::Fatal {
+            self.state = State::Error;
+        }
+    }
+
+    /// A panic: nothing but FreeInstance remains.
+    pub fn enter_fatal(&mut self) {
+        self.state = State::Fatal;
+    }
+
+    /// Whether the last step ended with the model asking to stop the simulation.
+    pub fn terminate_requested(&self) -> bool {
+        self.terminate_requested && self.state == State::StepFailed
     }
 
     /// `fmi2GetRealStatus`.
@@ -413,11 +460,42 @@ impl<M: Model> Instance<M> {
     /// with [`StepOutcome::Terminate`].
     pub fn boolean_status(&self, kind: StatusKind) -> Answer<bool> {
         match kind {
-            StatusKind::Terminated => {
-                Ok(self.terminate_requested && self.state == State::StepFailed)
-            }
+            StatusKind::Terminated => Ok(self.terminate_requested()),
             other => Err(other.not_provided("fmi2Boolean")),
         }
+    }
+}
+
+/// What [`Instance::step`] did.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Stepped {
+    /// the whole step, OK or with a warning
+    Done(Success),
+    /// the model stopped short; the instance is in `stepFailed` at `reached`
+    Cut(Cut),
+}
+
+/// A step the model did not complete.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Cut {
+    /// the step's start and its intended end, s
+    pub tc: f64,
+    pub end: f64,
+    /// where the model stopped (clamped into [tc, end]), s
+    pub reached: f64,
+    /// the model's reason
+    pub why: String,
+    /// the model asks to end the simulation (not to retry)
+    pub terminate: bool,
+}
+
+impl Cut {
+    /// "the step from t = tc to end was computed only up to t = reached: why"
+    pub fn describe(&self) -> String {
+        format!(
+            "the step from t = {} to {} was computed only up to t = {}: {}",
+            self.tc, self.end, self.reached, self.why
+        )
     }
 }
 

@@ -7,10 +7,9 @@
 pub const CO_SIMULATION_FLAGS: [(&str, &str); 14] = [
     ("needsExecutionTool", "false"),
     ("canBeInstantiatedOnlyOncePerProcess", "false"),
-    // Phase 2: the FMI 3.0 FMU-state functions answer fmi3Error until they are wired to the
-    // hardened snapshot core; then these two become "true".
-    ("canGetAndSetFMUState", "false"),
-    ("canSerializeFMUState", "false"),
+    // The core's generation-counted handles and checksummed snapshots (`ffi::get_fmu_state`…).
+    ("canGetAndSetFMUState", "true"),
+    ("canSerializeFMUState", "true"),
     ("providesDirectionalDerivatives", "false"),
     ("providesAdjointDerivatives", "false"),
     ("providesPerElementDependencies", "false"),

@@ -2,7 +2,7 @@
 
 /// Exports all 75 functions of `fmi3Functions.h` for `$model` (an `fmi2::Model`), in a
 /// `cdylib` crate of its own (one model per binary; the FMI 2.0 and FMI 3.0 binaries of a
-/// model are separate libraries from the same `Model` impl). Co-Simulation is implemented;
+/// model are separate libraries from the same `Model` impl). Co-Simulation (with FMU states) is implemented;
 /// Model Exchange and Scheduled Execution instantiation return NULL with a logged reason;
 /// every other unsupported function answers fmi3Error with a message naming the capability
 /// flag that says so; Get/Set of types the model has no variables of accept only an empty
@@ -299,6 +299,15 @@ macro_rules! export_fmu3 {
             }
         }
 
+        $crate::export_fmu3!(@forward $model,
+            fmi3GetFMUState get_fmu_state (state: *mut fmi3FMUState);
+            fmi3SetFMUState set_fmu_state (state: fmi3FMUState);
+            fmi3FreeFMUState free_fmu_state (state: *mut fmi3FMUState);
+            fmi3SerializedFMUStateSize serialized_fmu_state_size (state: fmi3FMUState, size: *mut usize);
+            fmi3SerializeFMUState serialize_fmu_state (state: fmi3FMUState, bytes: *mut fmi3Byte, size: usize);
+            fmi3DeserializeFMUState deserialize_fmu_state (bytes: *const fmi3Byte, size: usize, state: *mut fmi3FMUState)
+        );
+
         $crate::export_fmu3!(@unsupported $model,
             fmi3EnterEventMode() => "hasEventMode=\"false\"";
             fmi3GetNumberOfVariableDependencies(_vr: fmi3ValueReference, _n: *mut usize)
@@ -308,18 +317,6 @@ macro_rules! export_fmu3 {
                 _independents: *mut fmi3ValueReference, _element_indices_of_independents: *mut usize,
                 _dependency_kinds: *mut fmi3DependencyKind, _n: usize,
             ) => "providesPerElementDependencies=\"false\"";
-            fmi3GetFMUState(_state: *mut fmi3FMUState)
-                => "canGetAndSetFMUState=\"false\" in this FMI 3.0 build";
-            fmi3SetFMUState(_state: fmi3FMUState)
-                => "canGetAndSetFMUState=\"false\" in this FMI 3.0 build";
-            fmi3FreeFMUState(_state: *mut fmi3FMUState)
-                => "canGetAndSetFMUState=\"false\" in this FMI 3.0 build";
-            fmi3SerializedFMUStateSize(_state: fmi3FMUState, _size: *mut usize)
-                => "canSerializeFMUState=\"false\" in this FMI 3.0 build";
-            fmi3SerializeFMUState(_state: fmi3FMUState, _bytes: *mut fmi3Byte, _size: usize)
-                => "canSerializeFMUState=\"false\" in this FMI 3.0 build";
-            fmi3DeserializeFMUState(_bytes: *const fmi3Byte, _size: usize, _state: *mut fmi3FMUState)
-                => "canSerializeFMUState=\"false\" in this FMI 3.0 build";
             fmi3GetDirectionalDerivative(
                 _unknowns: *const fmi3ValueReference, _n_unknowns: usize,
                 _knowns: *const fmi3ValueReference, _n_knowns: usize,
@@ -404,6 +401,19 @@ macro_rules! export_fmu3 {
         pub unsafe extern "C" fn $name(instance: fmi3Instance) -> fmi3Status {
             // SAFETY: the master upholds the FMI 3.0 contract this function forwards.
             unsafe { $crate::ffi::$fn::<$model>(instance) }
+        }
+    )+};
+
+    (@forward $model:ty, $($name:ident $fn:ident ($($arg:ident : $ty:ty),* $(,)?));+ $(;)?) => {$(
+        /// FMI 3.0 §2.2.6.5 (FMU state).
+        ///
+        /// # Safety
+        /// Arguments as the FMI 3.0 standard defines them.
+        #[unsafe(no_mangle)]
+        #[allow(non_snake_case, unsafe_code)]
+        pub unsafe extern "C" fn $name(instance: fmi3Instance, $($arg: $ty),*) -> fmi3Status {
+            // SAFETY: the master upholds the FMI 3.0 contract this function forwards.
+            unsafe { $crate::ffi::$fn::<$model>(instance, $($arg),*) }
         }
     )+};
 

@@ -12,7 +12,7 @@ use std::ffi::{CStr, c_char};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
-use fmi2::instance::{Answer, Failure, Instance, StatusKind, Success};
+use fmi2::instance::{Answer, Failure, Instance, Stepped, Success};
 use fmi2::logging::{LogCategory, Status};
 use fmi2::model::Model;
 
@@ -21,10 +21,15 @@ use crate::decl3::{TIME_NAME, TIME_VR, instantiation_token};
 use crate::logger::Logger;
 use crate::state::{Allowed, State};
 
-/// The FMI 3.0 state and the fmi2 core instance it drives.
+/// The fmi2 core instance; its state is the FMI 3.0 state too ([`State::of`]).
 pub struct Inner<M: Model> {
-    pub state: State,
     pub inst: Instance<M>,
+}
+
+impl<M: Model> Inner<M> {
+    pub fn state(&self) -> State {
+        State::of(self.inst.state())
+    }
 }
 
 /// What an `fmi3Instance` points to.
@@ -125,10 +130,10 @@ fn call<M: Model, R: Into<Success>>(
     // the instance (other calls fail `enter` above).
     let inner = unsafe { &mut *shell.inner.get() };
     let outcome = catch_unwind(AssertUnwindSafe(|| {
-        if !allowed.contains(inner.state) {
+        if !allowed.contains(inner.state()) {
             return Err(Failure::error(format!(
                 "Illegal call sequence: not allowed in state {} (allowed in: {})",
-                inner.state.name(),
+                inner.state().name(),
                 allowed.names().join(", ")
             )));
         }
@@ -155,13 +160,13 @@ fn call<M: Model, R: Into<Success>>(
         Ok(Err(failure)) => {
             shell.log.error(&format!("{func}: {}", failure.message));
             // Unless the call changed nothing and says so (the core's `keeps_state`).
-            if inner.state != State::Fatal && !failure.keeps_state {
-                inner.state = State::Error;
+            if !failure.keeps_state {
+                inner.inst.enter_error();
             }
             fmi3Error
         }
         Err(payload) => {
-            inner.state = State::Fatal;
+            inner.inst.enter_fatal();
             shell.log.fatal(&format!(
                 "{func}: the model panicked ({}); this instance can only be freed",
                 panic_text(payload.as_ref())
@@ -315,10 +320,7 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
                 busy: AtomicBool::new(false),
                 log,
                 core_log,
-                inner: UnsafeCell::new(Inner {
-                    state: State::Instantiated,
-                    inst,
-                }),
+                inner: UnsafeCell::new(Inner { inst }),
             });
             Box::into_raw(shell).cast()
         }
@@ -437,9 +439,7 @@ pub unsafe fn enter_initialization_mode<M: Model>(
         Allowed::ENTER_INITIALIZATION_MODE,
         |inner, _| {
             inner.inst.setup_experiment(start_time, stop)?;
-            inner.inst.enter_initialization_mode()?;
-            inner.state = State::InitializationMode;
-            Ok(())
+            inner.inst.enter_initialization_mode()
         },
     )
 }
@@ -454,10 +454,8 @@ pub unsafe fn exit_initialization_mode<M: Model>(c: fmi3Instance) -> fmi3Status 
         "fmi3ExitInitializationMode",
         Allowed::EXIT_INITIALIZATION_MODE,
         |inner, shell| {
-            inner.inst.exit_initialization_mode(&shell.core_log)?;
-            // No Event Mode: straight into Step Mode.
-            inner.state = State::StepMode;
-            Ok(())
+            // No Event Mode: straight into Step Mode (the core's stepComplete).
+            inner.inst.exit_initialization_mode(&shell.core_log)
         },
     )
 }
@@ -471,11 +469,7 @@ pub unsafe fn terminate<M: Model>(c: fmi3Instance) -> fmi3Status {
         shell,
         "fmi3Terminate",
         Allowed::TERMINATE,
-        |inner, shell| {
-            inner.inst.terminate(&shell.core_log)?;
-            inner.state = State::Terminated;
-            Ok(())
-        },
+        |inner, shell| inner.inst.terminate(&shell.core_log),
     )
 }
 
@@ -485,9 +479,7 @@ pub unsafe fn reset<M: Model>(c: fmi3Instance) -> fmi3Status {
     // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
     let shell = unsafe { shell::<M>(c) };
     call(shell, "fmi3Reset", Allowed::RESET, |inner, shell| {
-        inner.inst.reset(&shell.core_log)?;
-        inner.state = State::Instantiated;
-        Ok(())
+        inner.inst.reset(&shell.core_log)
     })
 }
 
@@ -716,9 +708,13 @@ pub unsafe fn no_variables<M: Model>(
 // ---------------------------------------------------------------------------------------
 // Stepping
 
-/// `fmi3DoStep`: never returns early, never asks for event handling; `lastSuccessfulTime` is
-/// the end of the step, the time the model reached if it answered Discard, or the start if
-/// the step failed; `terminateSimulation` is true when the model asked to end there.
+/// `fmi3DoStep`: never returns early, never asks for event handling. FMI 3.0 has no
+/// stepFailed state, so a step the model cut short (fmi3Discard) leaves the instance in Step
+/// Mode at the time it reached, which is `lastSuccessfulTime` and where the next step must
+/// start (or the master restores an FMU state). A model that asks to end the simulation
+/// gives fmi3Discard with `terminateSimulation = true`; fmi3DoStep then refuses to go on
+/// (the master must call fmi3Terminate). The rule is in docs/architecture.md, "Step
+/// outcomes".
 ///
 /// # Safety
 /// `c` as for every function here; the four out-arguments are NULL or writable.
@@ -748,22 +744,189 @@ pub unsafe fn do_step<M: Model>(
         if last_successful_time.is_null() {
             return Err(Failure::error("lastSuccessfulTime is NULL"));
         }
-        // A Discard (the model stopped short) leaves the core at the time it reached, which
-        // becomes lastSuccessfulTime; terminateSimulation is the core's fmi2Terminated.
-        // (Phase 2: the FMI 3.0 state after a Discard, see docs/architecture.md.)
-        let result = inner.inst.do_step(tc, h);
-        let terminate =
-            result.is_err() && inner.inst.boolean_status(StatusKind::Terminated) == Ok(true);
+        if inner.inst.terminate_requested() {
+            return Err(Failure::error(format!(
+                "the model asked to end the simulation at t = {} (terminateSimulation was true); call fmi3Terminate (or restore an FMU state)",
+                inner.inst.time()
+            )));
+        }
+        let result = match inner.inst.step(tc, h) {
+            Ok(Stepped::Done(success)) => Ok(success),
+            Ok(Stepped::Cut(cut)) => {
+                let next = if cut.terminate {
+                    "the model asks to end the simulation there (terminateSimulation = true)"
+                        .to_string()
+                } else {
+                    inner.inst.continue_after_discard();
+                    format!(
+                        "the instance stays in Step Mode at t = {}: go on from there with a smaller step, or restore an FMU state",
+                        cut.reached
+                    )
+                };
+                Err(Failure::discard(format!("{}; {next}", cut.describe())))
+            }
+            Err(failure) => Err(failure),
+        };
         // SAFETY: non-NULL (checked above) and writable per the contract; a bool written
         // as `false` is the C `bool` 0.
         unsafe {
             event_handling_needed.write(false);
-            terminate_simulation.write(terminate);
+            terminate_simulation.write(inner.inst.terminate_requested());
             early_return.write(false);
             last_successful_time.write(inner.inst.time());
         }
         result
     })
+}
+
+// ---------------------------------------------------------------------------------------
+// FMU states: the core's generation-counted handles and checksummed snapshots. A snapshot
+// holds the core's life-cycle state, which is the FMI 3.0 state too, so a restore restores
+// both.
+
+/// Writes an out-argument.
+///
+/// # Safety
+/// `p` is NULL or points to a writable `T` (the master's out-argument).
+unsafe fn write_out<T>(p: *mut T, value: T, what: &str) -> Answer {
+    if p.is_null() {
+        return Err(Failure::error(format!("{what} is NULL")));
+    }
+    // SAFETY: non-NULL and writable per this function's contract.
+    unsafe { p.write(value) };
+    Ok(())
+}
+
+/// `fmi3GetFMUState`: a new state, or `*state` overwritten when it is one of ours.
+///
+/// # Safety
+/// `c` as for every function here; `state` is NULL or points to an `fmi3FMUState`.
+pub unsafe fn get_fmu_state<M: Model>(c: fmi3Instance, state: *mut fmi3FMUState) -> fmi3Status {
+    // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
+    let shell = unsafe { shell::<M>(c) };
+    call(shell, "fmi3GetFMUState", Allowed::FMU_STATE, |inner, _| {
+        if state.is_null() {
+            return Err(Failure::error("FMUState is NULL"));
+        }
+        // SAFETY: non-NULL and readable per the contract.
+        let existing = unsafe { state.read() };
+        let handle = inner.inst.get_fmu_state(existing)?;
+        // SAFETY: non-NULL and writable per the contract.
+        unsafe { write_out(state, handle, "FMUState") }
+    })
+}
+
+/// # Safety
+/// `c` as for every function here; `state` is only decoded as a number, never dereferenced.
+pub unsafe fn set_fmu_state<M: Model>(c: fmi3Instance, state: fmi3FMUState) -> fmi3Status {
+    // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
+    let shell = unsafe { shell::<M>(c) };
+    call(
+        shell,
+        "fmi3SetFMUState",
+        Allowed::FMU_STATE,
+        |inner, shell| inner.inst.set_fmu_state(state, &shell.core_log),
+    )
+}
+
+/// `fmi3FreeFMUState`: `*state == NULL` is a no-op; the handle is set to NULL.
+///
+/// # Safety
+/// `c` as for every function here; `state` is NULL or points to an `fmi3FMUState`.
+pub unsafe fn free_fmu_state<M: Model>(c: fmi3Instance, state: *mut fmi3FMUState) -> fmi3Status {
+    // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
+    let shell = unsafe { shell::<M>(c) };
+    call(shell, "fmi3FreeFMUState", Allowed::FMU_STATE, |inner, _| {
+        if state.is_null() {
+            return Err(Failure::error("FMUState is NULL"));
+        }
+        // SAFETY: non-NULL and readable per the contract.
+        inner.inst.free_fmu_state(unsafe { state.read() })?;
+        // SAFETY: non-NULL and writable per the contract.
+        unsafe { write_out(state, std::ptr::null_mut(), "FMUState") }
+    })
+}
+
+/// # Safety
+/// `c` as for every function here; `size` is NULL or points to a writable `size_t`.
+pub unsafe fn serialized_fmu_state_size<M: Model>(
+    c: fmi3Instance,
+    state: fmi3FMUState,
+    size: *mut usize,
+) -> fmi3Status {
+    // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
+    let shell = unsafe { shell::<M>(c) };
+    call(
+        shell,
+        "fmi3SerializedFMUStateSize",
+        Allowed::FMU_STATE,
+        |inner, _| {
+            let n = inner.inst.serialized_fmu_state(state)?.len();
+            // SAFETY: NULL-checked by `write_out`, writable per the contract.
+            unsafe { write_out(size, n, "size") }
+        },
+    )
+}
+
+/// # Safety
+/// `c` as for every function here; `bytes` is NULL or points to `size` writable bytes.
+pub unsafe fn serialize_fmu_state<M: Model>(
+    c: fmi3Instance,
+    state: fmi3FMUState,
+    bytes: *mut fmi3Byte,
+    size: usize,
+) -> fmi3Status {
+    // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
+    let shell = unsafe { shell::<M>(c) };
+    call(
+        shell,
+        "fmi3SerializeFMUState",
+        Allowed::FMU_STATE,
+        |inner, _| {
+            let data = inner.inst.serialized_fmu_state(state)?;
+            if size != data.len() {
+                return Err(Failure::error(format!(
+                    "size = {size}, but fmi3SerializedFMUStateSize is {}",
+                    data.len()
+                )));
+            }
+            // SAFETY: `size` writable bytes per the contract.
+            let out = unsafe { slice_out(bytes, size, "serializedState[]") }?;
+            out.copy_from_slice(data);
+            Ok(())
+        },
+    )
+}
+
+/// `fmi3DeserializeFMUState`: always a new state ("constructs a copy"); what `*state` held
+/// on entry is not read.
+///
+/// # Safety
+/// `c` as for every function here; `bytes` is NULL or points to `size` readable bytes;
+/// `state` is NULL or points to a writable `fmi3FMUState`.
+pub unsafe fn deserialize_fmu_state<M: Model>(
+    c: fmi3Instance,
+    bytes: *const fmi3Byte,
+    size: usize,
+    state: *mut fmi3FMUState,
+) -> fmi3Status {
+    // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
+    let shell = unsafe { shell::<M>(c) };
+    call(
+        shell,
+        "fmi3DeserializeFMUState",
+        Allowed::FMU_STATE,
+        |inner, _| {
+            if state.is_null() {
+                return Err(Failure::error("FMUState is NULL"));
+            }
+            // SAFETY: `size` readable bytes per the contract.
+            let data = unsafe { slice_in(bytes, size, "serializedState[]") }?;
+            let handle = inner.inst.deserialize_fmu_state(data)?;
+            // SAFETY: non-NULL and writable per the contract.
+            unsafe { write_out(state, handle, "FMUState") }
+        },
+    )
 }
 
 // ---------------------------------------------------------------------------------------
@@ -795,5 +958,5 @@ pub unsafe fn state_of<M: Model>(c: fmi3Instance) -> Option<State> {
     let shell = unsafe { shell::<M>(c) }?;
     let _busy = shell.enter()?;
     // SAFETY: exclusive while `_busy` is held.
-    Some(unsafe { &*shell.inner.get() }.state)
+    Some(unsafe { &*shell.inner.get() }.state())
 }

@@ -1,10 +1,10 @@
 //! The FMI 3.0 Co-Simulation state machine (FMI 3.0.1 §4.2, without Event Mode:
 //! `hasEventMode="false"`), as one bit mask per function.
 //!
-//! The skin keeps this state itself and maps it onto the fmi2 core's `Instance`, whose own
-//! state then follows (Instantiated → instantiated, InitializationMode → initializationMode,
-//! StepMode → stepComplete, Terminated → terminated), so the core's per-state settability
-//! rules apply unchanged. Error and Fatal are the skin's alone: the core is never told.
+//! The skin keeps no state of its own: an instance's FMI 3.0 state is read off the core's
+//! ([`State::of`]), so the two cannot disagree, and a restored FMU state restores both.
+//! The core's state moves only through the core's methods, which the skin calls as the
+//! FMI 3.0 state machine says; the core's per-state settability rules apply unchanged.
 
 /// Life-cycle state of one FMI 3.0 instance.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -20,6 +20,25 @@ pub enum State {
 }
 
 impl State {
+    /// The FMI 3.0 state of a core in state `core`. FMI 3.0 Co-Simulation has no stepFailed:
+    /// the core is there only after a step whose model asked to end the simulation
+    /// (`terminateSimulation = true`), and the instance is then still in Step Mode, where
+    /// fmi3DoStep refuses to go on (`ffi::do_step`). The core never enters stepInProgress or
+    /// stepCanceled (no asynchronous steps).
+    pub const fn of(core: fmi2::state::State) -> State {
+        use fmi2::state::State as Core;
+        match core {
+            Core::Instantiated => State::Instantiated,
+            Core::InitializationMode => State::InitializationMode,
+            Core::StepComplete | Core::StepFailed | Core::StepInProgress | Core::StepCanceled => {
+                State::StepMode
+            }
+            Core::Terminated => State::Terminated,
+            Core::Error => State::Error,
+            Core::Fatal => State::Fatal,
+        }
+    }
+
     pub const fn bit(self) -> u8 {
         1 << self as u8
     }
@@ -65,6 +84,9 @@ impl Allowed {
     /// `fmi3Set*`: which variables in which state is the core's `check_settable`
     pub const SET: Allowed = Allowed(I | N | S);
     pub const DO_STEP: Allowed = Allowed(S);
+    /// the six FMU-state functions: as in FMI 2.0, everywhere but Fatal (a state may be
+    /// restored out of Error)
+    pub const FMU_STATE: Allowed = Allowed(I | N | S | T | E);
     /// capabilities the FMU does not have: "not supported" says more than "illegal call
     /// sequence", so they answer that in every state but Fatal
     pub const UNSUPPORTED: Allowed = Allowed(I | N | S | T | E);
@@ -106,5 +128,25 @@ mod tests {
             assert!(!a.contains(State::Fatal), "{a:?} must be refused in Fatal");
         }
         assert_eq!(Allowed::DO_STEP.names(), ["StepMode"]);
+        assert!(Allowed::FMU_STATE.contains(State::Error));
+        assert!(!Allowed::FMU_STATE.contains(State::Fatal));
+    }
+
+    #[test]
+    fn every_core_state_has_its_fmi3_state() {
+        use fmi2::state::State as Core;
+        for code in 1..=9 {
+            let core = Core::from_code(code).unwrap();
+            let skin = State::of(core);
+            let expected = match core.name() {
+                "instantiated" => "Instantiated",
+                "initializationMode" => "InitializationMode",
+                "terminated" => "Terminated",
+                "error" => "Error",
+                "fatal" => "Fatal",
+                _ => "StepMode",
+            };
+            assert_eq!(skin.name(), expected, "{core:?}");
+        }
     }
 }

@@ -6,161 +6,19 @@
 
 #[path = "../../fmi2/tests/common/mod.rs"]
 mod common;
+mod common3;
 
-use std::ffi::{CStr, CString, c_char, c_void};
+use std::ffi::{CStr, c_char, c_void};
 use std::ptr::{null, null_mut};
 use std::sync::Mutex;
 
 use common::{VR_FAULT, VR_HOLD, VR_K, VR_STEPS, VR_TAU, VR_U, VR_Y};
+use common3::{Fmu, Log, record, token};
 use fmi3::abi::*;
 use fmi3::decl3::TIME_VR;
 
 fmi2::export_fmu!(common::Lag);
 fmi3::export_fmu3!(common::Lag);
-
-#[derive(Clone, Debug)]
-struct Entry {
-    status: fmi3Status,
-    category: String,
-    message: String,
-}
-
-#[derive(Default)]
-struct Log(Mutex<Vec<Entry>>);
-
-impl Log {
-    fn take(&self) -> Vec<Entry> {
-        std::mem::take(&mut *self.0.lock().unwrap())
-    }
-    #[track_caller]
-    fn expect(&self, status: fmi3Status, needles: &[&str]) {
-        let entries = self.take();
-        assert!(
-            entries
-                .iter()
-                .any(|e| e.status == status && needles.iter().all(|n| e.message.contains(n))),
-            "no status-{status} message containing {needles:?} in {entries:#?}"
-        );
-    }
-}
-
-unsafe extern "C" fn record(
-    env: fmi3InstanceEnvironment,
-    status: fmi3Status,
-    category: fmi3String,
-    message: fmi3String,
-) {
-    // SAFETY: the skin passes NUL-terminated strings and, as env, the `&Log` we gave it.
-    unsafe {
-        assert!(!category.is_null() && !message.is_null());
-        let log = &*(env as *const Log);
-        log.0.lock().unwrap().push(Entry {
-            status,
-            category: CStr::from_ptr(category).to_string_lossy().into_owned(),
-            message: CStr::from_ptr(message).to_string_lossy().into_owned(),
-        });
-    }
-}
-
-fn token() -> CString {
-    CString::new(fmi2::decl::guid_str(&common::GUID)).unwrap()
-}
-
-/// One FMI 3.0 instance; freed on drop.
-struct Fmu {
-    c: fmi3Instance,
-    log: Box<Log>,
-}
-
-impl Fmu {
-    fn try_new(token: &CStr, event_mode_used: bool) -> (fmi3Instance, Box<Log>) {
-        let log = Box::new(Log::default());
-        let name = CString::new("lag3").unwrap();
-        // SAFETY: valid strings; the log outlives the instance.
-        let c = unsafe {
-            fmi3InstantiateCoSimulation(
-                name.as_ptr(),
-                token.as_ptr(),
-                null(),
-                false,
-                false,
-                event_mode_used,
-                false,
-                null(),
-                0,
-                &*log as *const Log as *mut c_void,
-                Some(record),
-                None,
-            )
-        };
-        (c, log)
-    }
-    fn new() -> Fmu {
-        let (c, log) = Fmu::try_new(&token(), false);
-        assert!(!c.is_null(), "{:?}", log.take());
-        Fmu { c, log }
-    }
-    fn enter_init(&self, start: f64, stop: Option<f64>) -> fmi3Status {
-        // SAFETY: live instance.
-        unsafe {
-            fmi3EnterInitializationMode(
-                self.c,
-                false,
-                0.0,
-                start,
-                stop.is_some(),
-                stop.unwrap_or(0.0),
-            )
-        }
-    }
-    #[track_caller]
-    fn init(&self, start: f64, stop: Option<f64>) {
-        assert_eq!(self.enter_init(start, stop), fmi3OK);
-        // SAFETY: live instance.
-        assert_eq!(
-            unsafe { fmi3ExitInitializationMode(self.c) },
-            fmi3OK,
-            "{:?}",
-            self.log.take()
-        );
-    }
-    fn set_f64(&self, vrs: &[u32], vs: &[f64]) -> fmi3Status {
-        // SAFETY: live instance, arrays of the given lengths.
-        unsafe { fmi3SetFloat64(self.c, vrs.as_ptr(), vrs.len(), vs.as_ptr(), vs.len()) }
-    }
-    fn get_f64(&self, vrs: &[u32]) -> (fmi3Status, Vec<f64>) {
-        let mut out = vec![f64::NAN; vrs.len()];
-        // SAFETY: live instance, arrays of the given lengths.
-        let s =
-            unsafe { fmi3GetFloat64(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len()) };
-        (s, out)
-    }
-    #[track_caller]
-    fn real(&self, vr: u32) -> f64 {
-        let (s, v) = self.get_f64(&[vr]);
-        assert_eq!(s, fmi3OK, "{:?}", self.log.take());
-        v[0]
-    }
-    /// DoStep returning (status, eventHandlingNeeded, terminateSimulation, earlyReturn,
-    /// lastSuccessfulTime), the flags pre-set to true so that "written false" is visible.
-    fn step(&self, t: f64, h: f64) -> (fmi3Status, bool, bool, bool, f64) {
-        let (mut e, mut term, mut early, mut last) = (true, true, true, f64::NAN);
-        // SAFETY: live instance, valid out pointers.
-        let s = unsafe { fmi3DoStep(self.c, t, h, true, &mut e, &mut term, &mut early, &mut last) };
-        (s, e, term, early, last)
-    }
-    fn state(&self) -> Option<fmi3::state::State> {
-        // SAFETY: live instance.
-        unsafe { fmi3::ffi::state_of::<common::Lag>(self.c) }
-    }
-}
-
-impl Drop for Fmu {
-    fn drop(&mut self) {
-        // SAFETY: live instance, not used afterwards.
-        unsafe { fmi3FreeInstance(self.c) }
-    }
-}
 
 use fmi3::state::State;
 
@@ -474,9 +332,9 @@ fn unsupported_functions_answer_error_with_the_capability() {
             "hasEventMode",
         ),
         (
-            "fmi3GetFMUState",
-            |c| unsafe { fmi3GetFMUState(c, null_mut()) },
-            "canGetAndSetFMUState",
+            "fmi3EnterConfigurationMode",
+            |c| unsafe { fmi3EnterConfigurationMode(c) },
+            "structural parameters",
         ),
         (
             "fmi3SetTime",
