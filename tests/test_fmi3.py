@@ -15,7 +15,9 @@ import numpy as np
 import pytest
 from fmpy import extract, read_model_description, simulate_fmu
 from fmpy.fmi1 import FMICallException
-from fmpy.fmi3 import FMU3Slave
+from ctypes import byref
+
+from fmpy.fmi3 import FMU3Slave, fmi3Boolean, fmi3Float64
 from fmpy.validation import validate_fmu
 
 import fmu_util
@@ -214,13 +216,13 @@ class Recorder:
         self.messages.append((status, (category or b"").decode(), (message or b"").decode()))
 
 
-def open_slave(dist3, model, token=None, recorder=None):
+def open_slave(dist3, model, token=None, recorder=None, logging=False):
     path = str(fmu3(dist3, model))
     md = read_model_description(path)
     unzip = extract(path)
     slave = FMU3Slave(guid=token or md.guid, unzipDirectory=unzip,
                       modelIdentifier=model, instanceName="misuse")
-    slave.instantiate(logMessage=recorder)
+    slave.instantiate(loggingOn=logging, logMessage=recorder)
     return slave, md
 
 
@@ -340,3 +342,57 @@ def test_fmu_state_serialize_deserialize_continue_is_bit_for_bit(dist3, model):
         a.freeInstance()
         b.terminate()
         b.freeInstance()
+
+
+# Work caps (docs/model.md, "Work per step"): (model, parameters before initialization,
+# inputs, a step beyond the cap, a step inside it). The models check the cap before any
+# work, so the time reached is the step's start.
+CAPS = {
+    "SmaFinger_dynamic": ("SmaFinger", {}, {"T_wire": 91.5}, 1000.0, 1.0),
+    "SmaPid_paper_1us": ("SmaPid", {"strategy": 0, "sample_period": 1e-6}, {"phi": 15.0}, 1e4, 0.5),
+    "SmaPid_tracking": ("SmaPid", {}, {"phi": 15.0}, 1e4, 1.0),
+    "SmaWireThermal_driver": ("SmaWireThermal", {"driver": True, "tau_drive": 1e-3},
+                              {"T_cmd": 80.0}, 10.0, 1.0),
+}
+
+
+def raw_do_step(slave, tc, h):
+    """fmi3DoStep's status and out-arguments (fmpy's doStep raises on a Discard)."""
+    event, terminate, early, last = fmi3Boolean(True), fmi3Boolean(True), fmi3Boolean(True), fmi3Float64(-1.0)
+    try:
+        status = slave.fmi3DoStep(slave.component, tc, h, fmi3Boolean(True), byref(event),
+                                  byref(terminate), byref(early), byref(last))
+    except FMICallException as e:
+        status = e.status
+    return status, event.value, terminate.value, early.value, last.value
+
+
+@pytest.mark.parametrize("case", sorted(CAPS))
+def test_a_step_beyond_the_work_cap_is_a_discard_that_stays_in_step_mode(dist3, case):
+    model, params, inputs, beyond, inside = CAPS[case]
+    rec = Recorder()
+    slave, md = open_slave(dist3, model, recorder=rec, logging=True)
+    try:
+        for name, value in params.items():
+            vr = vr_of(md, name)
+            if isinstance(value, bool):
+                slave.setBoolean([vr], [value])
+            elif isinstance(value, int):
+                slave.setInt32([vr], [value])
+            else:
+                slave.setFloat64([vr], [value])
+        slave.enterInitializationMode(startTime=0.0)
+        slave.exitInitializationMode()
+        for name, value in inputs.items():
+            slave.setFloat64([vr_of(md, name)], [value])
+        rec.messages.clear()
+        assert raw_do_step(slave, 0.0, beyond) == (2, False, False, False, 0.0)
+        assert any(s == 2 and c == "logStatusDiscard" and "fmi3DoStep" in m
+                   and "stays in Step Mode at t = 0" in m for s, c, m in rec.messages), rec.messages
+        # skin and core agree: Step Mode at lastSuccessfulTime, so a step inside the cap
+        # from there succeeds
+        assert slave.getFloat64([vr_of(md, "time")]) == [0.0]
+        assert raw_do_step(slave, 0.0, inside) == (0, False, False, False, inside)
+    finally:
+        slave.terminate()
+        slave.freeInstance()

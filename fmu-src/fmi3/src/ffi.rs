@@ -744,13 +744,17 @@ pub unsafe fn do_step<M: Model>(
         if last_successful_time.is_null() {
             return Err(Failure::error("lastSuccessfulTime is NULL"));
         }
-        if inner.inst.terminate_requested() {
-            return Err(Failure::error(format!(
+        // After a terminate request the out-arguments still say where the FMU is and that
+        // it wants to end.
+        let stepped = if inner.inst.terminate_requested() {
+            Err(Failure::error(format!(
                 "the model asked to end the simulation at t = {} (terminateSimulation was true); call fmi3Terminate (or restore an FMU state)",
                 inner.inst.time()
-            )));
-        }
-        let result = match inner.inst.step(tc, h) {
+            )))
+        } else {
+            inner.inst.step(tc, h)
+        };
+        let result = match stepped {
             Ok(Stepped::Done(success)) => Ok(success),
             Ok(Stepped::Cut(cut)) => {
                 let next = if cut.terminate {
