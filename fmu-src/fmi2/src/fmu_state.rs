@@ -20,7 +20,7 @@ use std::ffi::c_void;
 
 pub(crate) use crate::handles::FmuStates;
 use crate::instance::{Answer, Failure, Instance};
-use crate::logging::Logger;
+use crate::logging::LogSink;
 use crate::model::{Model, Variables};
 use crate::snapshot::{Reader, Writer};
 use crate::state::State;
@@ -172,7 +172,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2SetFMUstate`: everything but the logging settings and the snapshots themselves.
-    pub fn set_fmu_state(&mut self, handle: *mut c_void, log: &Logger) -> Answer {
+    pub fn set_fmu_state(&mut self, handle: *mut c_void, log: &dyn LogSink) -> Answer {
         let decoded = decode::<M>(self.fmu_states.bytes(handle)?).map_err(Failure::error)?;
         self.state = decoded.state;
         self.dirty = decoded.dirty;

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use crate::decl::{Causality, VarType, Variable};
 use crate::fmu_state::FmuStates;
-use crate::logging::{Logger, Status};
+use crate::logging::{LogSink, Status};
 use crate::model::{Model, StepOutcome, Variables};
 use crate::state::{State, check_settable};
 
@@ -94,7 +94,7 @@ impl<M: Model> Instance<M> {
     /// A fresh instance in state `instantiated`, with every variable at its start value.
     /// Fails if the declaration is inconsistent (which `export_fmu!` already rules out at
     /// compile time).
-    pub fn new(resource_location: Option<&str>, log: &Logger) -> Result<Instance<M>, String> {
+    pub fn new(resource_location: Option<&str>, log: &dyn LogSink) -> Result<Instance<M>, String> {
         crate::check::check_model::<M>()?;
         let mut index: Vec<(u32, usize)> = <M::Vars as Variables>::TABLE
             .iter()
@@ -202,7 +202,7 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    pub fn exit_initialization_mode(&mut self, log: &Logger) -> Answer {
+    pub fn exit_initialization_mode(&mut self, log: &dyn LogSink) -> Answer {
         self.build_model()?;
         self.time = self.start_time;
         self.last_successful_time = self.start_time;
@@ -211,14 +211,14 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    pub fn terminate(&mut self, log: &Logger) -> Answer {
+    pub fn terminate(&mut self, log: &dyn LogSink) -> Answer {
         self.state = State::Terminated;
         log.event(|| format!("terminated at t = {}", self.time));
         Ok(())
     }
 
     /// Back to `instantiated` with every start value; FMU states stay valid.
-    pub fn reset(&mut self, log: &Logger) -> Answer {
+    pub fn reset(&mut self, log: &dyn LogSink) -> Answer {
         self.vars = M::Vars::start();
         self.model = None;
         self.dirty = true;
@@ -271,7 +271,7 @@ impl<M: Model> Instance<M> {
     /// type, settable now, finite, within min/max) before any is stored; tunable parameters
     /// set at a communication point are offered to [`Model::tunables_changed`], and all
     /// values of the call are restored if it refuses them.
-    pub fn set<K: Kind>(&mut self, vrs: &[u32], values: &[K::C], log: &Logger) -> Answer {
+    pub fn set<K: Kind>(&mut self, vrs: &[u32], values: &[K::C], log: &dyn LogSink) -> Answer {
         let mut tunables = false;
         for (vr, c) in vrs.iter().zip(values) {
             let Some(var) = self.variable(*vr).filter(|v| K::is(&v.ty)) else {

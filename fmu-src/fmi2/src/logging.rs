@@ -116,13 +116,39 @@ unsafe impl Send for Env {}
 // SAFETY: as above; `&Env` allows nothing but copying the address.
 unsafe impl Sync for Env {}
 
-/// One instance's logger: a copy of the callback and environment, the instance name, and
-/// which declared categories are on.
+/// Where the core's messages go (the instance's life-cycle events, warnings of its own): each
+/// skin's logger implements it, the FMI 2.0 variadic logger here and FMI 3.0's `logMessage`
+/// logger in fmi3, so the core logs the same events through either standard.
+pub trait LogSink: Send + Sync {
+    /// Whether a message of this category would be sent now (a callback exists and the
+    /// category passes the [`CategoryFilter`]).
+    fn enabled(&self, category: LogCategory) -> bool;
+    /// Sends `text` whatever the filter says.
+    fn send(&self, status: Status, category: LogCategory, text: &str);
+}
+
+impl dyn LogSink + '_ {
+    /// Formats and sends `text()` only if its category passes.
+    pub fn log_with(&self, status: Status, category: LogCategory, text: impl FnOnce() -> String) {
+        if self.enabled(category) {
+            self.send(status, category, &text());
+        }
+    }
+
+    pub fn event(&self, text: impl FnOnce() -> String) {
+        self.log_with(Status::Ok, LogCategory::Events, text);
+    }
+
+    pub fn warning(&self, text: impl FnOnce() -> String) {
+        self.log_with(Status::Warning, LogCategory::StatusWarning, text);
+    }
+}
+
+/// Which of the declared log categories are on: the rules both skins share (the FMI 2.0
+/// logger here, the FMI 3.0 `logMessage` logger in fmi3). Each category is switched on its
+/// own; see the module documentation.
 #[derive(Debug)]
-pub struct Logger {
-    callback: fmi2CallbackLogger,
-    env: Env,
-    instance_name: CString,
+pub struct CategoryFilter {
     /// the declaration's categories; bit `i` of `enabled` is `categories[i]`
     categories: &'static [(&'static str, &'static str)],
     enabled: AtomicU64,
@@ -130,14 +156,9 @@ pub struct Logger {
     bits: [u64; 6],
 }
 
-impl Logger {
-    /// `functions` is the master's struct, already copied; `None` means no callbacks at all.
-    pub fn new(
-        functions: Option<fmi2CallbackFunctions>,
-        instance_name: CString,
-        categories: &'static [(&'static str, &'static str)],
-        logging_on: bool,
-    ) -> Logger {
+impl CategoryFilter {
+    /// `loggingOn` of instantiation: all categories, or (off) only the error categories.
+    pub fn new(categories: &'static [(&'static str, &'static str)], logging_on: bool) -> Self {
         let mut bits = [0u64; 6];
         for (k, cat) in LogCategory::ALL.iter().enumerate() {
             if let Some(i) = category_index(categories, cat.name())
@@ -146,26 +167,19 @@ impl Logger {
                 bits[k] = 1 << i;
             }
         }
-        let logger = Logger {
-            callback: functions.and_then(|f| f.logger),
-            env: Env(functions.map_or(std::ptr::null_mut(), |f| f.componentEnvironment)),
-            instance_name,
+        let filter = CategoryFilter {
             categories,
             enabled: AtomicU64::new(0),
             bits,
         };
         let on = if logging_on {
-            logger.all_bits()
+            filter.all_bits()
         } else {
-            logger.bits[LogCategory::StatusError as usize]
-                | logger.bits[LogCategory::StatusFatal as usize]
+            filter.bits[LogCategory::StatusError as usize]
+                | filter.bits[LogCategory::StatusFatal as usize]
         };
-        logger.enabled.store(on, Ordering::Relaxed);
-        logger
-    }
-
-    pub fn instance_name(&self) -> &CStr {
-        &self.instance_name
+        filter.enabled.store(on, Ordering::Relaxed);
+        filter
     }
 
     fn all_bits(&self) -> u64 {
@@ -176,13 +190,13 @@ impl Logger {
         }
     }
 
-    /// `loggingOn` of Instantiate, or SetDebugLogging with no categories: all on or all off.
+    /// SetDebugLogging with no categories: all on or all off.
     pub fn set_all(&self, on: bool) {
         let bits = if on { self.all_bits() } else { 0 };
         self.enabled.store(bits, Ordering::Relaxed);
     }
 
-    /// `fmi2SetDebugLogging(loggingOn, n > 0, names)`: the named categories are switched on
+    /// SetDebugLogging(loggingOn, n > 0, names): the named categories are switched on
     /// (`on`) or off, the others keep their setting. An unknown name changes nothing; the
     /// known names of the same call take effect all the same, and the answer is the warning
     /// for the master naming the unknown ones.
@@ -220,25 +234,72 @@ impl Logger {
         ))
     }
 
+    /// Whether messages of `category` pass.
+    pub fn passes(&self, category: LogCategory) -> bool {
+        self.enabled.load(Ordering::Relaxed) & self.bits[category as usize] != 0
+    }
+}
+
+/// One instance's logger: a copy of the callback and environment, the instance name, and
+/// which declared categories are on.
+#[derive(Debug)]
+pub struct Logger {
+    callback: fmi2CallbackLogger,
+    env: Env,
+    instance_name: CString,
+    filter: CategoryFilter,
+}
+
+impl Logger {
+    /// `functions` is the master's struct, already copied; `None` means no callbacks at all.
+    pub fn new(
+        functions: Option<fmi2CallbackFunctions>,
+        instance_name: CString,
+        categories: &'static [(&'static str, &'static str)],
+        logging_on: bool,
+    ) -> Logger {
+        Logger {
+            callback: functions.and_then(|f| f.logger),
+            env: Env(functions.map_or(std::ptr::null_mut(), |f| f.componentEnvironment)),
+            instance_name,
+            filter: CategoryFilter::new(categories, logging_on),
+        }
+    }
+
+    pub fn instance_name(&self) -> &CStr {
+        &self.instance_name
+    }
+
+    /// `loggingOn` of Instantiate, or SetDebugLogging with no categories: all on or all off.
+    pub fn set_all(&self, on: bool) {
+        self.filter.set_all(on);
+    }
+
+    /// `fmi2SetDebugLogging(loggingOn, n > 0, names)`: [`CategoryFilter::set_categories`].
+    pub fn set_categories<'a>(
+        &self,
+        on: bool,
+        names: impl Iterator<Item = &'a [u8]>,
+    ) -> Option<String> {
+        self.filter.set_categories(on, names)
+    }
+
     /// Whether a message of this category would be sent now.
     pub fn enabled(&self, category: LogCategory) -> bool {
-        if self.callback.is_none() {
-            return false;
-        }
-        self.enabled.load(Ordering::Relaxed) & self.bits[category as usize] != 0
+        self.callback.is_some() && self.filter.passes(category)
     }
 
     /// Sends `text` if its category passes the filter.
     pub fn log(&self, status: Status, category: LogCategory, text: &str) {
         if self.enabled(category) {
-            self.send(status, category, text);
+            self.send_now(status, category, text);
         }
     }
 
     /// Like [`Logger::log`], but formats only if the message will be sent.
     pub fn log_with(&self, status: Status, category: LogCategory, text: impl FnOnce() -> String) {
         if self.enabled(category) {
-            self.send(status, category, &text());
+            self.send_now(status, category, &text());
         }
     }
 
@@ -246,7 +307,7 @@ impl Logger {
     /// itself (fmi2SetDebugLogging naming an unknown category), which the filter being set
     /// cannot be trusted to let through.
     pub fn warning_unfiltered(&self, text: &str) {
-        self.send(Status::Warning, LogCategory::StatusWarning, text);
+        self.send_now(Status::Warning, LogCategory::StatusWarning, text);
     }
 
     pub fn error(&self, text: &str) {
@@ -265,7 +326,7 @@ impl Logger {
         self.log_with(Status::Warning, LogCategory::StatusWarning, text);
     }
 
-    fn send(&self, status: Status, category: LogCategory, text: &str) {
+    fn send_now(&self, status: Status, category: LogCategory, text: &str) {
         let Some(callback) = self.callback else {
             return;
         };
@@ -292,6 +353,15 @@ impl Logger {
     }
 }
 
+impl LogSink for Logger {
+    fn enabled(&self, category: LogCategory) -> bool {
+        Logger::enabled(self, category)
+    }
+    fn send(&self, status: Status, category: LogCategory, text: &str) {
+        self.send_now(status, category, text);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -314,23 +384,21 @@ mod tests {
             warning.contains("\"logNope\"") && warning.contains("logEvents"),
             "{warning}"
         );
-        let events = l.bits[LogCategory::Events as usize];
-        assert_ne!(l.enabled.load(Ordering::Relaxed) & events, 0);
+        assert!(l.filter.passes(LogCategory::Events));
         assert!(
             l.set_categories(false, [b"logEvents".as_slice()].into_iter())
                 .is_none()
         );
-        assert_eq!(l.enabled.load(Ordering::Relaxed) & events, 0);
+        assert!(!l.filter.passes(LogCategory::Events));
     }
 
     #[test]
     fn errors_start_on_without_logging_on_and_events_off() {
         let l = Logger::new(None, c"x".into(), STANDARD_LOG_CATEGORIES, false);
-        let on = l.enabled.load(Ordering::Relaxed);
-        assert_ne!(on & l.bits[LogCategory::StatusError as usize], 0);
-        assert_ne!(on & l.bits[LogCategory::StatusFatal as usize], 0);
-        assert_eq!(on & l.bits[LogCategory::Events as usize], 0);
+        assert!(l.filter.passes(LogCategory::StatusError));
+        assert!(l.filter.passes(LogCategory::StatusFatal));
+        assert!(!l.filter.passes(LogCategory::Events));
         l.set_all(false);
-        assert_eq!(l.enabled.load(Ordering::Relaxed), 0);
+        assert!(LogCategory::ALL.iter().all(|c| !l.filter.passes(*c)));
     }
 }

@@ -39,10 +39,8 @@ pub struct Shell<M: Model> {
     alive: AtomicU64,
     /// set for the duration of a call: a second thread on the same instance gets an error
     busy: AtomicBool,
+    /// the master's `logMessage`; also the core's [`fmi2::logging::LogSink`]
     log: Logger,
-    /// The core logs its life-cycle events to an FMI 2.0 logger; it has no callback here, so
-    /// they are dropped (phase 2: one logging sink shared by both skins).
-    core_log: fmi2::logging::Logger,
     inner: UnsafeCell<Inner<M>>,
 }
 
@@ -273,15 +271,16 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
     // SAFETY: NULL or NUL-terminated strings valid during this call (contract).
     let (name, token) = unsafe { (c_str(instance_name), c_str(token)) };
     let log = Logger::new(log_message, env, M::DECL.log_categories, logging_on);
-    let core_log = fmi2::logging::Logger::new(
-        None,
-        name.map(CStr::to_owned).unwrap_or_default(),
-        M::DECL.log_categories,
-        false,
-    );
     let outcome = catch_unwind(AssertUnwindSafe(|| -> Result<Instance<M>, String> {
-        if name.is_none_or(|n| n.is_empty()) {
-            return Err("Missing instance name.".into());
+        match name {
+            None => return Err("Missing instance name: instanceName is NULL".into()),
+            Some(n) if n.to_string_lossy().trim().is_empty() => {
+                return Err(format!(
+                    "Missing instance name: instanceName is empty or only whitespace ({:?}); the standard requires a non-empty name",
+                    n.to_string_lossy()
+                ));
+            }
+            Some(_) => {}
         }
         let expected = instantiation_token::<M>();
         match token {
@@ -310,16 +309,14 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
         }
         // The resource path (a directory path in FMI 3.0, not a URI) is not needed: none of
         // the models reads resources.
-        Instance::new(None, &core_log)
+        Instance::new(None, &log)
     }));
     match outcome {
         Ok(Ok(inst)) => {
-            log.event(|| "fmi3InstantiateCoSimulation: instantiated".to_string());
             let shell = Box::new(Shell {
                 alive: AtomicU64::new(tag::<M>()),
                 busy: AtomicBool::new(false),
                 log,
-                core_log,
                 inner: UnsafeCell::new(Inner { inst }),
             });
             Box::into_raw(shell).cast()
@@ -392,7 +389,8 @@ pub unsafe fn set_debug_logging<M: Model>(
 ) -> fmi3Status {
     // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
     let shell = unsafe { shell::<M>(c) };
-    call(
+    let mut warned = false;
+    let status = call(
         shell,
         "fmi3SetDebugLogging",
         Allowed::SET_DEBUG_LOGGING,
@@ -403,19 +401,27 @@ pub unsafe fn set_debug_logging<M: Model>(
             }
             // SAFETY: `n` pointers at `categories` per the contract.
             let names = unsafe { slice_in(categories, n, "categories[]") }?;
-            if names.iter().any(|p| p.is_null()) {
-                return Err(Failure::error("categories[] contains NULL"));
+            if let Some(i) = names.iter().position(|p| p.is_null()) {
+                return Err(Failure::error(format!("categories[{i}] is NULL")));
             }
             // SAFETY: each entry is a non-NULL NUL-terminated string (checked/contract).
             let names = names
                 .iter()
                 .map(|p| unsafe { CStr::from_ptr(*p) }.to_bytes());
-            shell
-                .log
-                .set_categories(logging_on, names)
-                .map_err(Failure::error)
+            if let Some(warning) = shell.log.set_categories(logging_on, names) {
+                shell
+                    .log
+                    .warning_unfiltered(&format!("fmi3SetDebugLogging: {warning}"));
+                warned = true;
+            }
+            Ok(())
         },
-    )
+    );
+    if warned && status == fmi3OK {
+        fmi3Warning
+    } else {
+        status
+    }
 }
 
 /// FMI 3.0 merges FMI 2.0's SetupExperiment into this call.
@@ -455,7 +461,7 @@ pub unsafe fn exit_initialization_mode<M: Model>(c: fmi3Instance) -> fmi3Status 
         Allowed::EXIT_INITIALIZATION_MODE,
         |inner, shell| {
             // No Event Mode: straight into Step Mode (the core's stepComplete).
-            inner.inst.exit_initialization_mode(&shell.core_log)
+            inner.inst.exit_initialization_mode(&shell.log)
         },
     )
 }
@@ -469,7 +475,7 @@ pub unsafe fn terminate<M: Model>(c: fmi3Instance) -> fmi3Status {
         shell,
         "fmi3Terminate",
         Allowed::TERMINATE,
-        |inner, shell| inner.inst.terminate(&shell.core_log),
+        |inner, shell| inner.inst.terminate(&shell.log),
     )
 }
 
@@ -479,7 +485,7 @@ pub unsafe fn reset<M: Model>(c: fmi3Instance) -> fmi3Status {
     // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
     let shell = unsafe { shell::<M>(c) };
     call(shell, "fmi3Reset", Allowed::RESET, |inner, shell| {
-        inner.inst.reset(&shell.core_log)
+        inner.inst.reset(&shell.log)
     })
 }
 
@@ -555,7 +561,7 @@ pub unsafe fn set_float64<M: Model>(
         };
         inner
             .inst
-            .set::<f64>(vrs, values, &shell.core_log)
+            .set::<f64>(vrs, values, &shell.log)
             .map_err(|f| time_not_settable(vrs, f))
     })
 }
@@ -606,7 +612,7 @@ pub unsafe fn set_int32<M: Model>(
         };
         inner
             .inst
-            .set::<i32>(vrs, values, &shell.core_log)
+            .set::<i32>(vrs, values, &shell.log)
             .map_err(|f| time_not_settable(vrs, f))
     })
 }
@@ -668,7 +674,7 @@ pub unsafe fn set_boolean<M: Model>(
         let ints: Vec<i32> = bytes.iter().map(|b| i32::from(*b != 0)).collect();
         inner
             .inst
-            .set::<bool>(vrs, &ints, &shell.core_log)
+            .set::<bool>(vrs, &ints, &shell.log)
             .map_err(|f| time_not_settable(vrs, f))
     })
 }
@@ -829,7 +835,7 @@ pub unsafe fn set_fmu_state<M: Model>(c: fmi3Instance, state: fmi3FMUState) -> f
         shell,
         "fmi3SetFMUState",
         Allowed::FMU_STATE,
-        |inner, shell| inner.inst.set_fmu_state(state, &shell.core_log),
+        |inner, shell| inner.inst.set_fmu_state(state, &shell.log),
     )
 }
 

@@ -381,30 +381,92 @@ fn types_without_variables_accept_only_empty_lists() {
         .expect(fmi3Error, &["fmi3GetString", "no String variables"]);
 }
 
+fn set_debug_logging(fmu: &Fmu, on: bool, names: &[&CStr]) -> fmi3Status {
+    let ptrs: Vec<*const c_char> = names.iter().map(|n| n.as_ptr()).collect();
+    // SAFETY: live instance, `ptrs.len()` valid category strings.
+    unsafe { fmi3SetDebugLogging(fmu.c, on, ptrs.len(), ptrs.as_ptr()) }
+}
+
 #[test]
-fn logging_respects_categories_and_the_debug_switch() {
+fn set_debug_logging_follows_the_fmi2_per_category_rules() {
+    // loggingOn = false: only the error categories are on
     let fmu = Fmu::new();
-    let cat = c"logStatusDiscard";
-    let cats = [cat.as_ptr()];
-    // SAFETY: one valid category string.
+    // SAFETY: live instance.
+    assert_eq!(unsafe { fmi3Terminate(fmu.c) }, fmi3Error);
+    fmu.log
+        .expect(fmi3Error, &["fmi3Terminate", "Illegal call sequence"]);
+    // SAFETY: live instance.
+    assert_eq!(unsafe { fmi3Reset(fmu.c) }, fmi3OK);
+    // one category per call: the earlier ones stay on
+    assert_eq!(set_debug_logging(&fmu, true, &[c"logEvents"]), fmi3OK);
     assert_eq!(
-        unsafe { fmi3SetDebugLogging(fmu.c, true, 1, cats.as_ptr()) },
+        set_debug_logging(&fmu, true, &[c"logStatusWarning"]),
         fmi3OK
     );
-    let bad = [c"noSuchCategory".as_ptr()];
-    // SAFETY: as above.
-    assert_eq!(
-        unsafe { fmi3SetDebugLogging(fmu.c, true, 1, bad.as_ptr()) },
-        fmi3Error
-    );
+    fmu.init(0.0, None);
     let entries = fmu.log.take();
     assert!(
-        entries.iter().any(|e| e
-            .message
-            .contains("unknown log category \"noSuchCategory\"")
-            && e.category == "logStatusError"),
-        "{entries:#?}"
+        entries
+            .iter()
+            .any(|e| e.category == "logEvents" && e.message == "initialized at t = 0"),
+        "logEvents was switched off by enabling another category: {entries:#?}"
     );
+    // an unknown name is a warning naming it; the known names of the call take effect
+    assert_eq!(
+        set_debug_logging(&fmu, false, &[c"noSuchCategory", c"logStatusError"]),
+        fmi3Warning
+    );
+    fmu.log.expect(
+        fmi3Warning,
+        &[
+            "fmi3SetDebugLogging",
+            "unknown log category \"noSuchCategory\" ignored",
+        ],
+    );
+    // logStatusError is off now: an error is answered but not logged ...
+    assert_eq!(fmu.step(5.0, 0.1).0, fmi3Error);
+    assert!(fmu.log.take().is_empty());
+    // ... until it is switched on again (logAll stands for every category)
+    // SAFETY: live instance.
+    assert_eq!(unsafe { fmi3Reset(fmu.c) }, fmi3OK);
+    assert_eq!(set_debug_logging(&fmu, true, &[c"logAll"]), fmi3OK);
+    assert_eq!(fmu.step(0.0, 0.1).0, fmi3Error);
+    fmu.log
+        .expect(fmi3Error, &["fmi3DoStep", "Illegal call sequence"]);
+    // a NULL entry is an error naming it
+    let ptrs = [c"logEvents".as_ptr(), null()];
+    // SAFETY: live instance; two entries, the second NULL (what is under test).
+    assert_eq!(
+        unsafe { fmi3SetDebugLogging(fmu.c, true, 2, ptrs.as_ptr()) },
+        fmi3Error
+    );
+    fmu.log.expect(fmi3Error, &["categories[1] is NULL"]);
+}
+
+#[test]
+fn blank_instance_names_are_refused() {
+    for name in [c"", c"   ", c"\t"] {
+        let log = Log::default();
+        // SAFETY: valid strings; the log outlives the call.
+        let c = unsafe {
+            fmi3InstantiateCoSimulation(
+                name.as_ptr(),
+                token().as_ptr(),
+                null(),
+                false,
+                false,
+                false,
+                false,
+                null(),
+                0,
+                &log as *const Log as *mut c_void,
+                Some(record),
+                None,
+            )
+        };
+        assert!(c.is_null(), "{name:?}");
+        log.expect(fmi3Error, &["instanceName is empty or only whitespace"]);
+    }
 }
 
 #[test]
@@ -504,4 +566,31 @@ fn a_call_while_another_runs_on_the_instance_is_refused() {
     );
     // SAFETY: live instance, freed once.
     unsafe { fmi3FreeInstance(c) };
+}
+
+#[test]
+fn the_core_events_reach_the_fmi3_master() {
+    let fmu = Fmu::with_logging();
+    fmu.init(0.0, None);
+    let s = fmu.get_state();
+    assert_eq!(fmu.set_f64(&[VR_K], &[2.0]), fmi3OK);
+    assert_eq!(fmu.set_state(s), fmi3OK);
+    // SAFETY: live instance.
+    assert_eq!(unsafe { fmi3Reset(fmu.c) }, fmi3OK);
+    let events: Vec<String> = fmu
+        .log
+        .take()
+        .into_iter()
+        .filter(|e| e.category == "logEvents" && e.status == fmi3OK)
+        .map(|e| e.message)
+        .collect();
+    assert_eq!(
+        events,
+        [
+            "initialized at t = 0",
+            "tunable parameters changed at t = 0",
+            "FMU state restored: stepComplete at t = 0",
+            "reset to the start values",
+        ]
+    );
 }
