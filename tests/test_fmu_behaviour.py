@@ -1,19 +1,17 @@
-"""Every FMU through fmpy: misuse is answered with fmi2Error and a log message (never a
-crash), the FMU state restores and serializes bit-identically, damaged states are refused,
-and instances are independent of each other and of threads."""
+"""Every FMU, FMI 2.0 and its FMI 3.0 twin, through fmpy: misuse is answered with an Error
+status and a log message (never a crash), the FMU state restores and serializes
+bit-identically, damaged states are refused, and instances are independent of each other
+and of threads. `slave_util.open_slave` gives the same methods for both standards."""
 
 import math
 import os
-import shutil
 import threading
 from dataclasses import dataclass
 
 import pytest
-from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
-from fmpy.fmi2 import FMU2Slave, fmi2FMUstate, fmi2String, fmi2True, fmi2False
 
-from slave_util import CALLBACKS, Slave, messages_of, run_steps
+from slave_util import messages_of, open_slave, run_steps
 
 
 @dataclass(frozen=True)
@@ -48,9 +46,11 @@ def profile(request):
     return request.param
 
 
-@pytest.fixture
-def path(dist, profile):
-    return os.path.join(dist, f"{profile.fmu}.fmu")
+@pytest.fixture(params=["fmi2", "fmi3"])
+def path(dist, profile, request):
+    """The FMU of `profile` in one standard: dist/<id>.fmu or dist/fmi3/<id>.fmu."""
+    directory = dist if request.param == "fmi2" else os.path.join(dist, "fmi3")
+    return os.path.join(directory, f"{profile.fmu}.fmu")
 
 
 _names = iter(range(10**6))
@@ -58,7 +58,7 @@ _names = iter(range(10**6))
 
 def fresh(path, profile, tag, initialize=True):
     """A new instance with a unique name (log messages are looked up by instance name)."""
-    s = Slave(path, f"{profile.fmu}_{tag}_{next(_names)}")
+    s = open_slave(path, f"{profile.fmu}_{tag}_{next(_names)}")
     if initialize:
         s.initialize(**dict(profile.start))
     return s
@@ -68,7 +68,7 @@ def assert_error_logged(slave, call, fragment):
     before = len(slave.messages())
     with pytest.raises(FMICallException) as err:
         call()
-    assert err.value.status == 3, f"expected fmi2Error, got status {err.value.status}"
+    assert err.value.status == 3, f"expected an Error status, got status {err.value.status}"
     new = slave.messages()[before:]
     assert any(fragment.lower() in m.lower() for _, _, m in new), f"no log containing {fragment!r}: {new}"
 
@@ -76,7 +76,7 @@ def assert_error_logged(slave, call, fragment):
 def test_do_step_before_initialization_is_an_error(path, profile):
     s = fresh(path, profile, "early_step", initialize=False)
     try:
-        assert_error_logged(s, lambda: s.fmu.doStep(0.0, 1e-3), "fmi2DoStep")
+        assert_error_logged(s, lambda: s.do_step(0.0, 1e-3), s.func("DoStep"))
     finally:
         s.close()
 
@@ -84,7 +84,7 @@ def test_do_step_before_initialization_is_an_error(path, profile):
 def test_get_real_before_initialization_is_an_error(path, profile):
     s = fresh(path, profile, "early_get", initialize=False)
     try:
-        assert_error_logged(s, lambda: s.get_real(profile.outputs[0]), "fmi2GetReal")
+        assert_error_logged(s, lambda: s.get_real(profile.outputs[0]), s.func("GetReal"))
     finally:
         s.close()
 
@@ -114,7 +114,7 @@ def test_tunable_parameter_changes_mid_run(path, profile):
             if k == switch:
                 changed.set_real(**{profile.tunable: profile.tunable_value})
             for s in (changed, reference):
-                s.fmu.doStep(k * h, h)
+                s.do_step(k * h, h)
             a, b = changed.get_real(first)[0], reference.get_real(first)[0]
             gaps.append(abs(a - b) / max(1.0, abs(b)))
         assert changed.get_real(profile.tunable)[0] == profile.tunable_value
@@ -129,7 +129,7 @@ def test_tunable_parameter_changes_mid_run(path, profile):
 def test_unknown_value_reference_is_an_error(path, profile):
     s = fresh(path, profile, "unknown_vr")
     try:
-        assert_error_logged(s, lambda: s.fmu.getReal([987654]), "987654")
+        assert_error_logged(s, lambda: s.get_real_vrs([987654]), "987654")
     finally:
         s.close()
 
@@ -137,11 +137,7 @@ def test_unknown_value_reference_is_an_error(path, profile):
 def test_null_arrays_with_nvr_are_an_error(path, profile):
     s = fresh(path, profile, "null")
     try:
-        def call():
-            status = s.fmu.fmi2GetReal(s.fmu.component, None, 1, None)
-            if status != 0:
-                raise FMICallException("fmi2GetReal", status)
-        assert_error_logged(s, call, "null")
+        assert_error_logged(s, s.get_real_null, "null")
     finally:
         s.close()
 
@@ -160,22 +156,22 @@ def test_nan_input_is_an_error_and_not_stored(path, profile):
 def test_non_positive_step_is_an_error(path, profile, h):
     s = fresh(path, profile, "bad_step")
     try:
-        assert_error_logged(s, lambda: s.fmu.doStep(0.0, h), "step")
+        assert_error_logged(s, lambda: s.do_step(0.0, h), "step")
     finally:
         s.close()
 
 
 def test_wrong_guid_fails_to_instantiate(path, profile):
     with pytest.raises(Exception, match="Failed to instantiate"):
-        Slave(path, f"{profile.fmu}_wrong_guid", guid="{00000000-0000-0000-0000-000000000000}")
+        open_slave(path, f"{profile.fmu}_wrong_guid", guid="{00000000-0000-0000-0000-000000000000}")
 
 
 def test_free_instance_of_null_is_harmless(path, profile):
     s = fresh(path, profile, "free_null", initialize=False)
     try:
-        s.fmu.fmi2FreeInstance(None)
+        s.free_null()
         s.initialize(**dict(profile.start))
-        s.fmu.doStep(0.0, 1e-3)
+        s.do_step(0.0, 1e-3)
     finally:
         s.close()
 
@@ -188,12 +184,12 @@ def test_fmu_state_restores_bit_identically(path, profile):
     s = fresh(path, profile, "restore")
     try:
         run_steps(s, drive(profile, 600), 1e-3, profile.outputs)
-        state = s.fmu.getFMUState()
+        state = s.get_state()
         rest = drive(profile, 500, profile.other_drive)
         first = run_steps(s, rest, 1e-3, profile.outputs, t_start=0.6)
-        s.fmu.setFMUState(state)
+        s.set_state(state)
         again = run_steps(s, rest, 1e-3, profile.outputs, t_start=0.6)
-        s.fmu.freeFMUState(state)
+        s.free_state(state)
         assert first == again
         assert first[0] != first[-1], "the run must move, or the comparison proves nothing"
     finally:
@@ -205,12 +201,12 @@ def test_serialized_state_continues_bit_identically_in_a_fresh_instance(path, pr
     b = fresh(path, profile, "ser_b")
     try:
         run_steps(a, drive(profile, 700), 1e-3, profile.outputs)
-        state = a.fmu.getFMUState()
-        data = a.fmu.serializeFMUState(state)
-        a.fmu.freeFMUState(state)
-        restored = b.fmu.deserializeFMUState(data)
-        b.fmu.setFMUState(restored)
-        b.fmu.freeFMUState(restored)
+        state = a.get_state()
+        data = a.serialize(state)
+        a.free_state(state)
+        restored = b.deserialize(data)
+        b.set_state(restored)
+        b.free_state(restored)
         rest = drive(profile, 800, profile.other_drive)
         assert run_steps(a, rest, 1e-3, profile.outputs, 0.7) == run_steps(b, rest, 1e-3, profile.outputs, 0.7)
     finally:
@@ -224,14 +220,14 @@ def test_damaged_serialized_state_is_rejected(path, profile, damage):
     b = fresh(path, profile, "dmg_dst")
     try:
         run_steps(a, drive(profile, 100), 1e-3, profile.outputs)
-        state = a.fmu.getFMUState()
-        data = bytearray(a.fmu.serializeFMUState(state))
-        a.fmu.freeFMUState(state)
+        state = a.get_state()
+        data = bytearray(a.serialize(state))
+        a.free_state(state)
         if damage == "truncated":
             data = data[: len(data) // 2]
         else:
             data[len(data) // 2] ^= 0x01
-        assert_error_logged(b, lambda: b.fmu.deserializeFMUState(bytes(data)), "state")
+        assert_error_logged(b, lambda: b.deserialize(bytes(data)), "state")
     finally:
         a.close()
         b.close()
@@ -241,16 +237,16 @@ def test_a_freed_fmu_state_is_refused_even_when_its_value_comes_back(path, profi
     s = fresh(path, profile, "freed_state")
     try:
         run_steps(s, drive(profile, 50), 1e-3, profile.outputs)
-        state = s.fmu.getFMUState()
-        stale = fmi2FMUstate(state.value)
-        s.fmu.freeFMUState(state)
+        state = s.get_state()
+        stale = s.same_handle(state)
+        s.free_state(state)
         # A heap allocator hands a freed block out again at once; a handle must never be.
         newer = []
         for _ in range(100):
-            newer.append(s.fmu.getFMUState())
+            newer.append(s.get_state())
             assert newer[-1].value != stale.value, "a freed handle's value was handed out again"
-            s.fmu.freeFMUState(newer[-1])
-        assert_error_logged(s, lambda: s.fmu.setFMUState(stale), "was freed")
+            s.free_state(newer[-1])
+        assert_error_logged(s, lambda: s.set_state(stale), "was freed")
     finally:
         s.close()
 
@@ -261,26 +257,24 @@ def test_a_state_of_another_instance_is_refused(path, profile):
     try:
         # fmpy loads each instance's library from its own directory: two copies of the
         # library, whose first states sit in the same slot with the same generation
-        own = b.fmu.getFMUState()
-        state = a.fmu.getFMUState()
-        assert_error_logged(b, lambda: b.fmu.setFMUState(state), "belongs to another instance")
-        b.fmu.setFMUState(own)
-        a.fmu.setFMUState(state)
-        a.fmu.freeFMUState(state)
+        own = b.get_state()
+        state = a.get_state()
+        assert_error_logged(b, lambda: b.set_state(state), "belongs to another instance")
+        b.set_state(own)
+        a.set_state(state)
+        a.free_state(state)
     finally:
         a.close()
         b.close()
 
 
 def set_debug_logging(slave, on, categories):
-    """fmi2SetDebugLogging's status (fmpy's wrapper drops it and raises above Warning)."""
-    names = (fmi2String * len(categories))(*[c.encode() for c in categories])
-    return slave.fmu.fmi2SetDebugLogging(slave.fmu.component, fmi2True if on else fmi2False,
-                                         len(categories), names)
+    """SetDebugLogging's status (fmpy's wrapper drops it and raises above Warning)."""
+    return slave.set_debug_logging(on, categories)
 
 
 def test_set_debug_logging_switches_only_the_listed_categories(path, profile):
-    s = Slave(path, f"{profile.fmu}_categories_{next(_names)}", logging_on=False)
+    s = open_slave(path, f"{profile.fmu}_categories_{next(_names)}", logging_on=False)
     try:
         assert set_debug_logging(s, True, ["logEvents"]) == 0
         assert set_debug_logging(s, True, ["logStatusWarning"]) == 0
@@ -292,7 +286,7 @@ def test_set_debug_logging_switches_only_the_listed_categories(path, profile):
 
 
 def test_an_unknown_log_category_is_a_warning_not_an_error(path, profile):
-    s = Slave(path, f"{profile.fmu}_unknown_cat_{next(_names)}", logging_on=False)
+    s = open_slave(path, f"{profile.fmu}_unknown_cat_{next(_names)}", logging_on=False)
     try:
         assert set_debug_logging(s, True, ["logNope", "logEvents"]) == 1
         assert any(st == 1 and "logNope" in m for st, _, m in s.messages()), s.messages()
@@ -308,28 +302,21 @@ def test_log_status_error_can_be_switched_off(path, profile):
         assert set_debug_logging(s, False, ["logStatusError"]) == 0
         before = len(s.messages())
         with pytest.raises(FMICallException):
-            s.fmu.doStep(0.0, 1e-3)
+            s.do_step(0.0, 1e-3)
         assert s.messages()[before:] == []
         assert set_debug_logging(s, True, ["logStatusError"]) == 0
-        assert_error_logged(s, lambda: s.fmu.doStep(0.0, 1e-3), "fmi2DoStep")
+        # the refused step put the instance in Error; DoStep stays refused there
+        assert_error_logged(s, lambda: s.do_step(0.0, 1e-3), s.func("DoStep"))
     finally:
         s.close()
 
 
 @pytest.mark.parametrize("name", ["", "   ", "\t"])
 def test_an_empty_or_blank_instance_name_is_refused(path, profile, name):
-    md = read_model_description(path)
-    unzip_dir = extract(path)
-    fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzip_dir,
-                    modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
-    try:
-        before = len(messages_of(name))
-        with pytest.raises(Exception, match="Failed to instantiate"):
-            fmu.instantiate(callbacks=CALLBACKS)
-        assert any("instanceName is empty or only whitespace" in m for _, _, m in messages_of(name)[before:])
-    finally:
-        fmu.freeLibrary()
-        shutil.rmtree(unzip_dir, ignore_errors=True)
+    before = len(messages_of(name))
+    with pytest.raises(Exception, match="Failed to instantiate"):
+        open_slave(path, name)
+    assert any("instanceName is empty or only whitespace" in m for _, _, m in messages_of(name)[before:])
 
 
 def reference_run(path, profile, tag, n=3000):
@@ -350,7 +337,7 @@ def test_two_live_instances_do_not_interfere(path, profile):
             for s, rows in ((a, rows_a), (b, rows_b)):
                 if values:
                     s.set_real(**values)
-                s.fmu.doStep(k * 1e-3, 1e-3)
+                s.do_step(k * 1e-3, 1e-3)
                 rows.append(tuple(s.get_real(*profile.outputs)))
         assert rows_a == single
         assert rows_b == single
@@ -372,3 +359,51 @@ def test_instances_on_four_threads_match_a_single_run(path, profile):
     for th in threads:
         th.join()
     assert [results[k] == single for k in range(4)] == [True] * 4
+
+
+@pytest.fixture(params=["fmi2", "fmi3"])
+def directory(dist, request):
+    return dist if request.param == "fmi2" else os.path.join(dist, "fmi3")
+
+
+def test_half_set_limits_refuse_only_calculated_reads(directory):
+    """SmaPid: T_max = 20 set before T_min is lowered from 23; a read in between."""
+    s = open_slave(os.path.join(directory, "SmaPid.fmu"), f"SmaPid_limits_{next(_names)}")
+    try:
+        s.enter_init(0.0)
+        s.set_real(T_max=20.0)
+        assert s.get_real("T_max", "T_min") == [20.0, 23.0], "parameters read back as set"
+        assert_error_logged(s, lambda: s.get_real("T_cmd"),
+                            "T_min (23 degC) must be below T_max (20 degC)")
+        s.set_real(T_min=10.0)  # still in initialization mode
+        assert 10.0 <= s.get_real("T_cmd")[0] <= 20.0
+        s.fmu.exitInitializationMode()
+        s.set_real(phi=15.0)
+        s.do_step(0.0, 0.1)
+        assert 10.0 <= s.get_real("T_cmd")[0] <= 20.0
+    finally:
+        s.close()
+
+
+def test_a_new_load_torque_republishes_the_outputs_without_a_step(directory):
+    """SmaFinger, quasi-static: fmiSet of the tunable load_torque moves phi at once, to
+    what an instance started with that load shows."""
+    path = os.path.join(directory, "SmaFinger.fmu")
+
+    def started(tag, **values):
+        s = open_slave(path, f"SmaFinger_{tag}_{next(_names)}")
+        vr = s.vr("quasi_static")
+        s.fmu.setBoolean([vr], [True])
+        s.initialize(**values)
+        return s
+
+    changed, reference = started("load"), started("load_ref", load_torque=0.002)
+    try:
+        before = changed.get_real("phi")[0]
+        changed.set_real(load_torque=0.002)
+        phi = changed.get_real("phi")[0]
+        assert phi > before + 0.1, f"the load pulls the link down: {before} -> {phi}"
+        assert abs(phi - reference.get_real("phi")[0]) < 1e-9
+    finally:
+        changed.close()
+        reference.close()
