@@ -1,6 +1,6 @@
 """Writes the hand-made seed inputs of fuzz/corpus/ (run from anywhere: python3 fuzz/seeds.py).
 
-The byte encoding is the one src/calls.rs and src/deserialize.rs read: each call is an
+The byte encoding is the one src/calls.rs, src/calls3.rs (CALLS3) and src/deserialize.rs read: each call is an
 opcode (byte % 37), a component choice, then the call's own choices, one byte each unless
 noted. The seeds are ordinary sessions (instantiate, initialize, step, read, save, restore)
 so the fuzzer starts from the deep states and mutates from there.
@@ -66,6 +66,45 @@ CALLS = {
     "every_function": sum(([op, 0, 1, 1, 1, 1] for op in range(37)), []),
 }
 
+# calls3 (src/calls3.rs): opcode (byte % 24), instance choice, the call's own choices.
+def instantiate3(slot=0):  # name "fuzz3", right token, no required vrs, logMessage, logging on
+    return [0, 0, slot, 3, 2, 2, 0, 1, 1, 1, 1, 0]
+
+
+def init3(slot=0):
+    return [21, slot]
+
+
+def steps3(n, slot=0):
+    return [23, slot, 0, n - 1]
+
+
+def get3(op):  # 7 GetFloat64, 8 GetInt32, 9 GetBoolean: 4 declared vrs, nValues = n
+    return [op, 0] + [1, 2, 0, 1, 2, 1, 1, 2, 2, 1, 2, 3] + [4, 1, 2, 1]
+
+
+GET_STATE3 = [14, 0, 0, 1]
+SERIALIZE3 = [17, 0, 2, 0, 2, 1]
+DESERIALIZE3 = [18, 0, 1, 0, 0, 1]
+MUTATED_DESERIALIZE3 = [18, 0, 1, 0, 1, 1, 0] + list(struct.pack("<I", 60)) + [0, 0x40, 1, 1]
+
+
+def set_state3(index, slot=0):
+    return [15, slot, 2, index]
+
+
+CALLS3 = {
+    "session": instantiate3() + init3() + steps3(16) + get3(7) + get3(8) + get3(9) + [5, 0]
+    + [1, 0],
+    "save_restore": instantiate3() + init3() + steps3(8) + GET_STATE3 + SERIALIZE3
+    + DESERIALIZE3 + set_state3(1) + steps3(4) + set_state3(0) + [6, 0],
+    "mutated_state": instantiate3() + init3() + steps3(3) + GET_STATE3 + SERIALIZE3
+    + MUTATED_DESERIALIZE3 + set_state3(1) + steps3(2),
+    "two_instances": instantiate3(0) + instantiate3(1) + init3(0) + init3(1) + GET_STATE3
+    + set_state3(0, 1) + steps3(2, 1),
+    "every_function": sum(([op, 0, 1, 1, 1, 1, 1] for op in range(24)), []),
+}
+
 DESERIALIZE_SEEDS = {
     "instantiated": [0x00],
     "init_mode": [0x11],
@@ -83,7 +122,12 @@ def main():
             d.mkdir(parents=True, exist_ok=True)
             for name, data in seeds.items():
                 (d / f"seed-{name}").write_bytes(bytes(data))
-    print(f"wrote {len(MODELS) * (len(CALLS) + len(DESERIALIZE_SEEDS))} seeds under {CORPUS}")
+    d = CORPUS / "calls3_pid"
+    d.mkdir(parents=True, exist_ok=True)
+    for name, data in CALLS3.items():
+        (d / f"seed-{name}").write_bytes(bytes(data))
+    total = len(MODELS) * (len(CALLS) + len(DESERIALIZE_SEEDS)) + len(CALLS3)
+    print(f"wrote {total} seeds under {CORPUS}")
 
 
 if __name__ == "__main__":

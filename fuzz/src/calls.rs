@@ -656,7 +656,7 @@ pub fn trace(line: impl FnOnce() -> String) {
 }
 
 /// `items` as an array argument, or NULL with a length of 0, the same or huge.
-fn array_arg<T>(inp: &mut Input, items: &[T]) -> (*const T, usize) {
+pub(crate) fn array_arg<T>(inp: &mut Input, items: &[T]) -> (*const T, usize) {
     match inp.below(16) {
         0 => (ptr::null(), items.len()),
         1 => (ptr::null(), HUGE_N),

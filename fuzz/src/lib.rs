@@ -1,6 +1,7 @@
 //! Fuzz drivers for the FMUs: they decode libFuzzer's bytes into FMI 2.0 calls made through
 //! the exported C functions of one FMU, linked into the fuzz binary with
-//! `fmi2::export_fmu!` (see [`fuzz_calls!`] and [`fuzz_deserialize!`]).
+//! `fmi2::export_fmu!` (see [`fuzz_calls!`] and [`fuzz_deserialize!`]), and into FMI 3.0
+//! calls through the FMI 3.0 skin, linked with `fmi3::export_fmu3!` ([`fuzz_calls3!`]).
 //!
 //! What every target asserts: each call returns a valid `fmi2Status` (OK … Fatal; these FMUs
 //! never answer `fmi2Pending`), every logger call is well formed, strings an FMU hands out are
@@ -13,7 +14,9 @@
 //! foreign and made-up FMU-state handles, and altered serialized states.
 
 pub mod api;
+pub mod api3;
 pub mod calls;
+pub mod calls3;
 pub mod deserialize;
 pub mod input;
 pub mod logger;
