@@ -7,15 +7,16 @@
 //! An instance is a `Box<Shell<M>>` whose address is the `fmi2Component`. There is no global
 //! state: everything an instance needs hangs off that pointer.
 
-use std::any::Any;
 use std::cell::UnsafeCell;
 use std::ffi::{CStr, c_char};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
+use fmi_core::boundary::{Busy, busy_message, guarded, panic_text};
+
 use crate::abi::*;
 use crate::instance::{Answer, Failure, Instance, Kind, StatusKind, Success};
-use crate::logging::{LogCategory, Logger, Status};
+use crate::logging::Logger;
 use crate::model::Model;
 use crate::state::{Func, State, allowed_names};
 
@@ -39,30 +40,12 @@ unsafe impl<M: Model> Send for Shell<M> {}
 
 /// A per-model constant stored in each live shell.
 const fn tag<M: Model>() -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    let mut i = 0;
-    while i < M::GUID.len() {
-        h = (h ^ M::GUID[i] as u64).wrapping_mul(0x0000_0100_0000_01b3);
-        i += 1;
-    }
-    h | 1
-}
-
-/// Exclusive use of one instance for the duration of a call.
-struct Busy<'a>(&'a AtomicBool);
-
-impl Drop for Busy<'_> {
-    fn drop(&mut self) {
-        self.0.store(false, Ordering::Release);
-    }
+    fmi_core::boundary::tag::<M>(0xcbf2_9ce4_8422_2325)
 }
 
 impl<M: Model> Shell<M> {
     fn enter(&self) -> Option<Busy<'_>> {
-        self.busy
-            .compare_exchange(false, true, Ordering::Acquire, Ordering::Relaxed)
-            .ok()
-            .map(|_| Busy(&self.busy))
+        Busy::enter(&self.busy)
     }
 }
 
@@ -82,16 +65,6 @@ unsafe fn shell<'a, M: Model>(c: fmi2Component) -> Option<&'a Shell<M>> {
     (shell.alive.load(Ordering::Relaxed) == const { tag::<M>() }).then_some(shell)
 }
 
-fn panic_text(payload: &(dyn Any + Send)) -> &str {
-    if let Some(s) = payload.downcast_ref::<&str>() {
-        s
-    } else if let Some(s) = payload.downcast_ref::<String>() {
-        s
-    } else {
-        "(no message)"
-    }
-}
-
 fn illegal_call(func: Func, state: State) -> Failure {
     let allowed: Vec<&str> = allowed_names(func).collect();
     Failure::error(format!(
@@ -101,8 +74,8 @@ fn illegal_call(func: Func, state: State) -> Failure {
     ))
 }
 
-/// Runs `body` on the instance of `shell` (from [`shell`]), with every check and mapping of
-/// this module.
+/// Runs `body` on the instance of `shell` (from [`shell`]) under the core's
+/// [`fmi_core::boundary::guarded`], after the FMI 2.0 state table allowed it.
 fn call<M: Model, R: Into<Success>>(
     shell: Option<&Shell<M>>,
     func: Func,
@@ -113,53 +86,21 @@ fn call<M: Model, R: Into<Success>>(
         return fmi2Error;
     };
     let Some(_busy) = shell.enter() else {
-        shell.log.error(&format!(
-            "{}: called while another call on this instance is running; an instance must not be used by two threads at once",
-            func.name()
-        ));
+        shell.log.error(&busy_message(func.name()));
         return fmi2Error;
     };
     // SAFETY: `_busy` is held until this function returns, so this is the only reference to
     // the instance (other calls fail `enter` above).
     let inst = unsafe { &mut *shell.inner.get() };
     let log = &shell.log;
-    let outcome = catch_unwind(AssertUnwindSafe(|| {
-        if !func.allowed_in(inst.state) {
-            return Err(illegal_call(func, inst.state));
+    let allowed = |inst: &Instance<M>| {
+        if func.allowed_in(inst.state()) {
+            Ok(())
+        } else {
+            Err(illegal_call(func, inst.state()))
         }
-        body(inst, log).map(Into::into)
-    }));
-    match outcome {
-        Ok(Ok(Success::Ok)) => fmi2OK,
-        Ok(Ok(Success::Warning(why))) => {
-            log.warning(|| format!("{}: {why}", func.name()));
-            fmi2Warning
-        }
-        Ok(Err(failure)) if failure.status == Status::Discard => {
-            log.log_with(Status::Discard, LogCategory::StatusDiscard, || {
-                format!("{}: {}", func.name(), failure.message)
-            });
-            fmi2Discard
-        }
-        Ok(Err(failure)) => {
-            log.error(&format!("{}: {}", func.name(), failure.message));
-            // Spec 2.1.3: after fmi2Error the instance cannot continue (only the E column),
-            // unless the call changed nothing and says so.
-            if inst.state != State::Fatal && !failure.keeps_state {
-                inst.state = State::Error;
-            }
-            fmi2Error
-        }
-        Err(payload) => {
-            inst.state = State::Fatal;
-            log.fatal(&format!(
-                "{}: the model panicked ({}); this instance can only be freed",
-                func.name(),
-                panic_text(payload.as_ref())
-            ));
-            fmi2Fatal
-        }
-    }
+    };
+    guarded(func.name(), inst, log, allowed, |inst| body(inst, log)).code()
 }
 
 /// `n` elements at `p`, or an error naming the argument.
@@ -896,5 +837,5 @@ pub unsafe fn outstanding_fmu_states<M: Model>(c: fmi2Component) -> Option<usize
     let shell = unsafe { shell::<M>(c) }?;
     let _busy = shell.enter()?;
     // SAFETY: exclusive while `_busy` is held.
-    Some(unsafe { &*shell.inner.get() }.fmu_states.len())
+    Some(unsafe { &*shell.inner.get() }.live_fmu_states())
 }

@@ -5,14 +5,13 @@
 //! This crate supplies everything between the master's C calls and the model's safe Rust:
 //!
 //! - [`abi`]: the FMI 2.0 C types, hand-written;
-//! - [`state`]: the Co-Simulation state machine (§4.2.4) and per-state settability;
-//! - [`instance`]: one instance in safe Rust: life cycle, checked get/set, DoStep;
-//! - `fmu_state`: FMU-state snapshots and their versioned, checksummed bytes;
-//! - `handles`: the FMU-state handles, generation-counted slots of a per-instance table;
-//! - [`logging`]: the master's logger, filtered by `loggingOn` and categories;
-//! - [`uri`]: `fmuResourceLocation` parsing;
-//! - [`check`]: declaration checks, at compile time and at run time;
-//! - `ffi` (hidden): pointer checks, `catch_unwind`, status mapping, behind [`export_fmu!`].
+//! - [`state`]: the FMI 2.0 function × state table (§4.2.4);
+//! - [`logging`]: the master's variadic logger, a `LogSink` of the core;
+//! - `ffi` (hidden): pointer checks and the core's `boundary::guarded`, behind
+//!   [`export_fmu!`];
+//! - re-exported from `fmi_core`, the version-independent core: [`instance`], [`decl`],
+//!   [`check`], [`model`], [`snapshot`], [`uri`], [`variables!`], the FMU-state handles and
+//!   snapshots.
 //!
 //! No global mutable state: an instance is a heap object reached only through its
 //! `fmi2Component`, so any number of instances can live in one process, each usable from any
@@ -38,23 +37,16 @@ pub mod abi;
 /// feature, so it is never part of an FMU.
 #[cfg(feature = "test-support")]
 pub mod alloc_count;
-pub mod check;
-pub mod decl;
 mod exports;
 #[doc(hidden)]
 pub mod ffi;
-mod fmu_state;
-mod handles;
-pub mod instance;
 pub mod logging;
-pub mod model;
-pub mod snapshot;
 pub mod state;
-pub mod uri;
-#[doc(hidden)]
-pub mod vars_macro;
 
-pub use check::{check_declaration, check_model};
-pub use handles::MAX_FMU_STATES;
-pub use logging::STANDARD_LOG_CATEGORIES;
-pub use model::{Model, Variables};
+// The version-independent core, under the paths the models and tools have always used
+// (`fmi2::variables!`, `fmi2::Model`, `fmi2::decl::…`): one declaration and one `impl Model`
+// serve the FMI 2.0 and FMI 3.0 binaries alike.
+pub use fmi_core::{
+    MAX_FMU_STATES, Model, STANDARD_LOG_CATEGORIES, Variables, check, check_declaration,
+    check_model, decl, instance, model, snapshot, uri, variables, vars_macro,
+};

@@ -7,8 +7,8 @@
 //! their GUIDs), the FMI 3.0 side adds it: the XML writer lists it, the skin answers
 //! `fmi3GetFloat64` of [`TIME_VR`] with the current time and refuses to set it.
 
-use fmi2::decl::{Causality, ModelDecl};
-use fmi2::model::Model;
+use fmi_core::decl::{Causality, ModelDecl};
+use fmi_core::model::Model;
 
 /// Value reference of `time`: far above every value reference the declarations use, and
 /// refused in a declaration by [`decl_problem`].
@@ -21,7 +21,7 @@ pub const TIME_DESCRIPTION: &str = "Simulation time";
 /// so the token in modelDescription.xml and the one compiled into the binary agree exactly
 /// when they come from the same declaration, as the GUID does for FMI 2.0.
 pub fn instantiation_token<M: Model>() -> &'static str {
-    fmi2::decl::guid_str(M::GUID)
+    fmi_core::decl::guid_str(M::GUID)
 }
 
 const fn same(a: &str, b: &str) -> bool {

@@ -17,8 +17,8 @@
 macro_rules! export_fmu3 {
     ($model:ty) => {
         // The FMI 2.0 layer's declaration checks (as in `fmi2::export_fmu!`), then FMI 3.0's.
-        const _: () = $crate::fmi2::check::assert_model::<$model>();
-        const _: () = $crate::decl3::assert_declaration(<$model as $crate::fmi2::model::Model>::DECL);
+        const _: () = $crate::fmi_core::check::assert_model::<$model>();
+        const _: () = $crate::decl3::assert_declaration(<$model as $crate::fmi_core::model::Model>::DECL);
 
         $crate::export_fmu3!(@impl $model, $crate::abi);
     };
@@ -159,13 +159,15 @@ macro_rules! export_fmu3 {
             fmi3Reset reset
         );
 
+        // Booleans cross as bytes (`ffi::Fmi3Value for u8`): a master's malformed C bool is
+        // read, never misinterpreted.
         $crate::export_fmu3!(@get_set $model,
-            fmi3GetFloat64 get_float64 *mut fmi3Float64,
-            fmi3SetFloat64 set_float64 *const fmi3Float64,
-            fmi3GetInt32 get_int32 *mut fmi3Int32,
-            fmi3SetInt32 set_int32 *const fmi3Int32,
-            fmi3GetBoolean get_boolean *mut fmi3Boolean,
-            fmi3SetBoolean set_boolean *const fmi3Boolean
+            fmi3GetFloat64 get_values *mut fmi3Float64 => fmi3Float64,
+            fmi3SetFloat64 set_values *const fmi3Float64 => fmi3Float64,
+            fmi3GetInt32 get_values *mut fmi3Int32 => fmi3Int32,
+            fmi3SetInt32 set_values *const fmi3Int32 => fmi3Int32,
+            fmi3GetBoolean get_values *mut fmi3Boolean => u8,
+            fmi3SetBoolean set_values *const fmi3Boolean => u8
         );
 
         $crate::export_fmu3!(@no_variables $model,
@@ -417,7 +419,7 @@ macro_rules! export_fmu3 {
         }
     )+};
 
-    (@get_set $model:ty, $($name:ident $fn:ident $ptr:ty),+) => {$(
+    (@get_set $model:ty, $($name:ident $fn:ident $ptr:ty => $value:ty),+) => {$(
         /// FMI 3.0 §2.2.6.2.
         ///
         /// # Safety
@@ -431,8 +433,9 @@ macro_rules! export_fmu3 {
             values: $ptr,
             n_values: usize,
         ) -> fmi3Status {
-            // SAFETY: the master upholds the FMI 3.0 contract this function forwards.
-            unsafe { $crate::ffi::$fn::<$model>(instance, vr, nvr, values, n_values) }
+            // SAFETY: the master upholds the FMI 3.0 contract this function forwards; `$value`
+            // has the size and alignment of the C type (a C `bool` is one byte).
+            unsafe { $crate::ffi::$fn::<$model, $value>(instance, vr, nvr, values.cast(), n_values) }
         }
     )+};
 

@@ -6,31 +6,20 @@
 //!
 //! An instance is a `Box<Shell<M>>` whose address is the `fmi3Instance`; no global state.
 
-use std::any::Any;
+use std::borrow::Cow;
 use std::cell::UnsafeCell;
 use std::ffi::{CStr, c_char};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
-use fmi2::instance::{Answer, Failure, Instance, Stepped, Success};
-use fmi2::logging::{LogCategory, Status};
-use fmi2::model::Model;
+use fmi_core::boundary::{Busy, busy_message, guarded, panic_text};
+use fmi_core::instance::{Answer, Failure, Instance, Kind, Stepped, Success};
+use fmi_core::model::Model;
 
 use crate::abi::*;
 use crate::decl3::{TIME_NAME, TIME_VR, instantiation_token};
 use crate::logger::Logger;
 use crate::state::{Allowed, State};
-
-/// The fmi2 core instance; its state is the FMI 3.0 state too ([`State::of`]).
-pub struct Inner<M: Model> {
-    pub inst: Instance<M>,
-}
-
-impl<M: Model> Inner<M> {
-    pub fn state(&self) -> State {
-        State::of(self.inst.state())
-    }
-}
 
 /// What an `fmi3Instance` points to.
 #[repr(C)]
@@ -39,45 +28,22 @@ pub struct Shell<M: Model> {
     alive: AtomicU64,
     /// set for the duration of a call: a second thread on the same instance gets an error
     busy: AtomicBool,
-    /// the master's `logMessage`; also the core's [`fmi2::logging::LogSink`]
+    /// the master's `logMessage`; also the core's [`fmi_core::log::LogSink`]
     log: Logger,
-    inner: UnsafeCell<Inner<M>>,
+    /// the core instance; its state is the FMI 3.0 state too ([`State::of`])
+    inner: UnsafeCell<Instance<M>>,
 }
 
-// SAFETY: `inner` is only accessed by the thread that holds `busy` (see `Busy`); the loggers'
-// mutable parts are atomic and their environment pointers are never dereferenced by the FMU.
+// SAFETY: `inner` is only accessed by the thread that holds `busy` (see `Busy`); the logger's
+// mutable part is atomic and its environment pointer is never dereferenced by the FMU.
 unsafe impl<M: Model> Sync for Shell<M> {}
-// SAFETY: all fields are owned data (`Instance<M>` is Send); see above for the pointers.
+// SAFETY: all fields are owned data (`Instance<M>` is Send); see above for the pointer.
 unsafe impl<M: Model> Send for Shell<M> {}
 
-/// A per-model constant stored in each live shell; differs from the FMI 2.0 layer's tag, so
-/// an `fmi2Component` of the same model is not taken for an FMI 3.0 instance.
+/// A per-model constant stored in each live shell; its seed differs from the FMI 2.0 layer's,
+/// so an `fmi2Component` of the same model is not taken for an FMI 3.0 instance.
 const fn tag<M: Model>() -> u64 {
-    let mut h: u64 = 0x6a09_e667_f3bc_c908;
-    let mut i = 0;
-    while i < M::GUID.len() {
-        h = (h ^ M::GUID[i] as u64).wrapping_mul(0x0000_0100_0000_01b3);
-        i += 1;
-    }
-    h | 1
-}
-
-/// Exclusive use of one instance for the duration of a call.
-struct Busy<'a>(&'a AtomicBool);
-
-impl Drop for Busy<'_> {
-    fn drop(&mut self) {
-        self.0.store(false, Ordering::Release);
-    }
-}
-
-impl<M: Model> Shell<M> {
-    fn enter(&self) -> Option<Busy<'_>> {
-        self.busy
-            .compare_exchange(false, true, Ordering::Acquire, Ordering::Relaxed)
-            .ok()
-            .map(|_| Busy(&self.busy))
-    }
+    fmi_core::boundary::tag::<M>(0x6a09_e667_f3bc_c908)
 }
 
 /// The shell behind `c`, if `c` is a live instance of this model.
@@ -96,82 +62,38 @@ unsafe fn shell<'a, M: Model>(c: fmi3Instance) -> Option<&'a Shell<M>> {
     (shell.alive.load(Ordering::Relaxed) == const { tag::<M>() }).then_some(shell)
 }
 
-fn panic_text(payload: &(dyn Any + Send)) -> &str {
-    if let Some(s) = payload.downcast_ref::<&str>() {
-        s
-    } else if let Some(s) = payload.downcast_ref::<String>() {
-        s
-    } else {
-        "(no message)"
-    }
-}
-
-/// Runs `body` on the instance of `shell` (from [`shell`]) with every check and mapping of
-/// this module.
+/// Runs `body` on the instance of `shell` (from [`shell`]) under the core's
+/// [`fmi_core::boundary::guarded`], after the FMI 3.0 state table allowed it.
 fn call<M: Model, R: Into<Success>>(
     shell: Option<&Shell<M>>,
     func: &'static str,
     allowed: Allowed,
-    body: impl FnOnce(&mut Inner<M>, &Shell<M>) -> Answer<R>,
+    body: impl FnOnce(&mut Instance<M>, &Shell<M>) -> Answer<R>,
 ) -> fmi3Status {
     let Some(shell) = shell else {
         // NULL or not ours: there is no logger to tell.
         return fmi3Error;
     };
-    let Some(_busy) = shell.enter() else {
-        shell.log.error(&format!(
-            "{func}: called while another call on this instance is running; an instance must not be used by two threads at once"
-        ));
+    let Some(_busy) = Busy::enter(&shell.busy) else {
+        shell.log.error(&busy_message(func));
         return fmi3Error;
     };
     // SAFETY: `_busy` is held until this function returns, so this is the only reference to
     // the instance (other calls fail `enter` above).
-    let inner = unsafe { &mut *shell.inner.get() };
-    let outcome = catch_unwind(AssertUnwindSafe(|| {
-        if !allowed.contains(inner.state()) {
-            return Err(Failure::error(format!(
+    let inst = unsafe { &mut *shell.inner.get() };
+    let permitted = |inst: &Instance<M>| {
+        let state = State::of(inst.state());
+        if allowed.contains(state) {
+            Ok(())
+        } else {
+            Err(Failure::error(format!(
                 "Illegal call sequence: not allowed in state {} (allowed in: {})",
-                inner.state().name(),
+                state.name(),
                 allowed.names().join(", ")
-            )));
+            )))
         }
-        body(inner, shell).map(Into::into)
-    }));
-    match outcome {
-        Ok(Ok(Success::Ok)) => fmi3OK,
-        Ok(Ok(Success::Warning(why))) => {
-            shell
-                .log
-                .log_with(Status::Warning, LogCategory::StatusWarning, || {
-                    format!("{func}: {why}")
-                });
-            fmi3Warning
-        }
-        Ok(Err(failure)) if failure.status == Status::Discard => {
-            shell
-                .log
-                .log_with(Status::Discard, LogCategory::StatusDiscard, || {
-                    format!("{func}: {}", failure.message)
-                });
-            fmi3Discard
-        }
-        Ok(Err(failure)) => {
-            shell.log.error(&format!("{func}: {}", failure.message));
-            // Unless the call changed nothing and says so (the core's `keeps_state`).
-            if !failure.keeps_state {
-                inner.inst.enter_error();
-            }
-            fmi3Error
-        }
-        Err(payload) => {
-            inner.inst.enter_fatal();
-            shell.log.fatal(&format!(
-                "{func}: the model panicked ({}); this instance can only be freed",
-                panic_text(payload.as_ref())
-            ));
-            fmi3Fatal
-        }
-    }
+    };
+    guarded(func, inst, &shell.log, permitted, |inst| body(inst, shell)).code()
 }
 
 fn check_array<T>(p: *const T, n: usize, what: &str) -> Answer {
@@ -317,7 +239,7 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
                 alive: AtomicU64::new(tag::<M>()),
                 busy: AtomicBool::new(false),
                 log,
-                inner: UnsafeCell::new(Inner { inst }),
+                inner: UnsafeCell::new(inst),
             });
             Box::into_raw(shell).cast()
         }
@@ -358,7 +280,7 @@ pub unsafe fn free_instance<M: Model>(c: fmi3Instance) {
     let Some(shell) = (unsafe { shell::<M>(c) }) else {
         return;
     };
-    match shell.enter() {
+    match Busy::enter(&shell.busy) {
         // Not released: the memory goes away below.
         Some(busy) => std::mem::forget(busy),
         None => {
@@ -443,9 +365,9 @@ pub unsafe fn enter_initialization_mode<M: Model>(
         shell,
         "fmi3EnterInitializationMode",
         Allowed::ENTER_INITIALIZATION_MODE,
-        |inner, _| {
-            inner.inst.setup_experiment(start_time, stop)?;
-            inner.inst.enter_initialization_mode()
+        |inst, _| {
+            inst.setup_experiment(start_time, stop)?;
+            inst.enter_initialization_mode()
         },
     )
 }
@@ -459,9 +381,9 @@ pub unsafe fn exit_initialization_mode<M: Model>(c: fmi3Instance) -> fmi3Status 
         shell,
         "fmi3ExitInitializationMode",
         Allowed::EXIT_INITIALIZATION_MODE,
-        |inner, shell| {
+        |inst, shell| {
             // No Event Mode: straight into Step Mode (the core's stepComplete).
-            inner.inst.exit_initialization_mode(&shell.log)
+            inst.exit_initialization_mode(&shell.log)
         },
     )
 }
@@ -471,12 +393,9 @@ pub unsafe fn exit_initialization_mode<M: Model>(c: fmi3Instance) -> fmi3Status 
 pub unsafe fn terminate<M: Model>(c: fmi3Instance) -> fmi3Status {
     // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
     let shell = unsafe { shell::<M>(c) };
-    call(
-        shell,
-        "fmi3Terminate",
-        Allowed::TERMINATE,
-        |inner, shell| inner.inst.terminate(&shell.log),
-    )
+    call(shell, "fmi3Terminate", Allowed::TERMINATE, |inst, shell| {
+        inst.terminate(&shell.log)
+    })
 }
 
 /// # Safety
@@ -484,26 +403,88 @@ pub unsafe fn terminate<M: Model>(c: fmi3Instance) -> fmi3Status {
 pub unsafe fn reset<M: Model>(c: fmi3Instance) -> fmi3Status {
     // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
     let shell = unsafe { shell::<M>(c) };
-    call(shell, "fmi3Reset", Allowed::RESET, |inner, shell| {
-        inner.inst.reset(&shell.log)
+    call(shell, "fmi3Reset", Allowed::RESET, |inst, shell| {
+        inst.reset(&shell.log)
     })
 }
 
 // ---------------------------------------------------------------------------------------
 // Variables
 
+/// An FMI 3.0 C value type the FMUs have variables of, and the core kind it maps onto
+/// (Float64 → Real, Int32 → Integer, Boolean → Boolean). Booleans cross the boundary as
+/// bytes: the master's `bool` array is read as `u8` (any non-zero byte is true), so a
+/// malformed C `bool` is never undefined behaviour, and 0/1 bytes are written back.
+pub trait Fmi3Value: Copy + Default {
+    type Core: Kind<C: Default>;
+    const GET: &'static str;
+    const SET: &'static str;
+    fn to_core(values: &[Self]) -> Cow<'_, [<Self::Core as Kind>::C]>;
+    fn from_core(c: <Self::Core as Kind>::C) -> Self;
+    /// The value of the independent variable `time` (s), when it is of this type.
+    fn time(t: f64) -> Option<Self>;
+}
+
+impl Fmi3Value for f64 {
+    type Core = f64;
+    const GET: &'static str = "fmi3GetFloat64";
+    const SET: &'static str = "fmi3SetFloat64";
+    fn to_core(values: &[f64]) -> Cow<'_, [f64]> {
+        Cow::Borrowed(values)
+    }
+    fn from_core(c: f64) -> f64 {
+        c
+    }
+    fn time(t: f64) -> Option<f64> {
+        Some(t)
+    }
+}
+
+impl Fmi3Value for i32 {
+    type Core = i32;
+    const GET: &'static str = "fmi3GetInt32";
+    const SET: &'static str = "fmi3SetInt32";
+    fn to_core(values: &[i32]) -> Cow<'_, [i32]> {
+        Cow::Borrowed(values)
+    }
+    fn from_core(c: i32) -> i32 {
+        c
+    }
+    fn time(_: f64) -> Option<i32> {
+        None
+    }
+}
+
+impl Fmi3Value for u8 {
+    /// the core speaks FMI 2.0's int booleans
+    type Core = bool;
+    const GET: &'static str = "fmi3GetBoolean";
+    const SET: &'static str = "fmi3SetBoolean";
+    fn to_core(values: &[u8]) -> Cow<'_, [i32]> {
+        Cow::Owned(values.iter().map(|b| i32::from(*b != 0)).collect())
+    }
+    fn from_core(c: i32) -> u8 {
+        u8::from(c != 0)
+    }
+    fn time(_: f64) -> Option<u8> {
+        None
+    }
+}
+
+/// `fmi3Get{Float64,Int32,Boolean}`; `time` reads the current communication point.
+///
 /// # Safety
 /// `c` as for every function here; `vr` has `nvr` elements, `value` `n_values` (or NULL).
-pub unsafe fn get_float64<M: Model>(
+pub unsafe fn get_values<M: Model, T: Fmi3Value>(
     c: fmi3Instance,
     vr: *const fmi3ValueReference,
     nvr: usize,
-    value: *mut fmi3Float64,
+    value: *mut T,
     n_values: usize,
 ) -> fmi3Status {
     // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
     let shell = unsafe { shell::<M>(c) };
-    call(shell, "fmi3GetFloat64", Allowed::GET, |inner, _| {
+    call(shell, T::GET, Allowed::GET, |inst, _| {
         check_n_values(n_values, nvr)?;
         // SAFETY: arrays of `nvr` elements per the contract.
         let (vrs, out) = unsafe {
@@ -512,19 +493,44 @@ pub unsafe fn get_float64<M: Model>(
                 slice_out(value, nvr, "values[]")?,
             )
         };
-        if !vrs.contains(&TIME_VR) {
-            return inner.inst.get::<f64>(vrs, out);
-        }
         for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
-            if *vr == TIME_VR {
-                *slot = inner.inst.time();
-            } else {
-                inner
-                    .inst
-                    .get::<f64>(std::slice::from_ref(vr), std::slice::from_mut(slot))?;
-            }
+            *slot = match T::time(inst.time()) {
+                Some(t) if *vr == TIME_VR => t,
+                _ => {
+                    let mut core = [<T::Core as Kind>::C::default()];
+                    inst.get::<T::Core>(std::slice::from_ref(vr), &mut core)?;
+                    T::from_core(core[0])
+                }
+            };
         }
         Ok(())
+    })
+}
+
+/// `fmi3Set{Float64,Int32,Boolean}`: all-or-nothing, by the core's rules; `time` is refused.
+///
+/// # Safety
+/// `c` as for every function here; `vr` has `nvr` elements, `value` `n_values` (or NULL).
+pub unsafe fn set_values<M: Model, T: Fmi3Value>(
+    c: fmi3Instance,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+    value: *const T,
+    n_values: usize,
+) -> fmi3Status {
+    // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
+    let shell = unsafe { shell::<M>(c) };
+    call(shell, T::SET, Allowed::SET, |inst, shell| {
+        check_n_values(n_values, nvr)?;
+        // SAFETY: arrays of `nvr` elements per the contract.
+        let (vrs, values) = unsafe {
+            (
+                slice_in(vr, nvr, "valueReferences[]")?,
+                slice_in(value, nvr, "values[]")?,
+            )
+        };
+        inst.set::<T::Core>(vrs, &T::to_core(values), &shell.log)
+            .map_err(|f| time_not_settable(vrs, f))
     })
 }
 
@@ -537,146 +543,6 @@ fn time_not_settable(vrs: &[u32], failure: Failure) -> Failure {
     } else {
         failure
     }
-}
-
-/// # Safety
-/// `c` as for every function here; `vr` has `nvr` elements, `value` `n_values` (or NULL).
-pub unsafe fn set_float64<M: Model>(
-    c: fmi3Instance,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-    value: *const fmi3Float64,
-    n_values: usize,
-) -> fmi3Status {
-    // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
-    let shell = unsafe { shell::<M>(c) };
-    call(shell, "fmi3SetFloat64", Allowed::SET, |inner, shell| {
-        check_n_values(n_values, nvr)?;
-        // SAFETY: arrays of `nvr` elements per the contract.
-        let (vrs, values) = unsafe {
-            (
-                slice_in(vr, nvr, "valueReferences[]")?,
-                slice_in(value, nvr, "values[]")?,
-            )
-        };
-        inner
-            .inst
-            .set::<f64>(vrs, values, &shell.log)
-            .map_err(|f| time_not_settable(vrs, f))
-    })
-}
-
-/// # Safety
-/// `c` as for every function here; `vr` has `nvr` elements, `value` `n_values` (or NULL).
-pub unsafe fn get_int32<M: Model>(
-    c: fmi3Instance,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-    value: *mut fmi3Int32,
-    n_values: usize,
-) -> fmi3Status {
-    // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
-    let shell = unsafe { shell::<M>(c) };
-    call(shell, "fmi3GetInt32", Allowed::GET, |inner, _| {
-        check_n_values(n_values, nvr)?;
-        // SAFETY: arrays of `nvr` elements per the contract.
-        let (vrs, out) = unsafe {
-            (
-                slice_in(vr, nvr, "valueReferences[]")?,
-                slice_out(value, nvr, "values[]")?,
-            )
-        };
-        inner.inst.get::<i32>(vrs, out)
-    })
-}
-
-/// # Safety
-/// `c` as for every function here; `vr` has `nvr` elements, `value` `n_values` (or NULL).
-pub unsafe fn set_int32<M: Model>(
-    c: fmi3Instance,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-    value: *const fmi3Int32,
-    n_values: usize,
-) -> fmi3Status {
-    // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
-    let shell = unsafe { shell::<M>(c) };
-    call(shell, "fmi3SetInt32", Allowed::SET, |inner, shell| {
-        check_n_values(n_values, nvr)?;
-        // SAFETY: arrays of `nvr` elements per the contract.
-        let (vrs, values) = unsafe {
-            (
-                slice_in(vr, nvr, "valueReferences[]")?,
-                slice_in(value, nvr, "values[]")?,
-            )
-        };
-        inner
-            .inst
-            .set::<i32>(vrs, values, &shell.log)
-            .map_err(|f| time_not_settable(vrs, f))
-    })
-}
-
-/// `fmi3Boolean` values are written as bytes 0/1 (the C `bool` representation).
-///
-/// # Safety
-/// `c` as for every function here; `vr` has `nvr` elements, `value` `n_values` (or NULL).
-pub unsafe fn get_boolean<M: Model>(
-    c: fmi3Instance,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-    value: *mut fmi3Boolean,
-    n_values: usize,
-) -> fmi3Status {
-    // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
-    let shell = unsafe { shell::<M>(c) };
-    call(shell, "fmi3GetBoolean", Allowed::GET, |inner, _| {
-        check_n_values(n_values, nvr)?;
-        // SAFETY: arrays of `nvr` elements per the contract; a `bool` is one byte.
-        let (vrs, out) = unsafe {
-            (
-                slice_in(vr, nvr, "valueReferences[]")?,
-                slice_out(value.cast::<u8>(), nvr, "values[]")?,
-            )
-        };
-        // The core speaks FMI 2.0's int booleans.
-        let mut ints = vec![0; nvr];
-        inner.inst.get::<bool>(vrs, &mut ints)?;
-        for (o, i) in out.iter_mut().zip(ints) {
-            *o = u8::from(i != 0);
-        }
-        Ok(())
-    })
-}
-
-/// Any non-zero byte is true: a master's malformed `bool` is read, never misinterpreted.
-///
-/// # Safety
-/// `c` as for every function here; `vr` has `nvr` elements, `value` `n_values` (or NULL).
-pub unsafe fn set_boolean<M: Model>(
-    c: fmi3Instance,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-    value: *const fmi3Boolean,
-    n_values: usize,
-) -> fmi3Status {
-    // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
-    let shell = unsafe { shell::<M>(c) };
-    call(shell, "fmi3SetBoolean", Allowed::SET, |inner, shell| {
-        check_n_values(n_values, nvr)?;
-        // SAFETY: arrays of `nvr` elements per the contract; read as bytes.
-        let (vrs, bytes) = unsafe {
-            (
-                slice_in(vr, nvr, "valueReferences[]")?,
-                slice_in(value.cast::<u8>(), nvr, "values[]")?,
-            )
-        };
-        let ints: Vec<i32> = bytes.iter().map(|b| i32::from(*b != 0)).collect();
-        inner
-            .inst
-            .set::<bool>(vrs, &ints, &shell.log)
-            .map_err(|f| time_not_settable(vrs, f))
-    })
 }
 
 /// Get/Set of a type the FMU has no variables of (Float32, Int8…UInt64, String, Binary,
@@ -737,7 +603,7 @@ pub unsafe fn do_step<M: Model>(
 ) -> fmi3Status {
     // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
     let shell = unsafe { shell::<M>(c) };
-    call(shell, "fmi3DoStep", Allowed::DO_STEP, |inner, _| {
+    call(shell, "fmi3DoStep", Allowed::DO_STEP, |inst, _| {
         for (p, what) in [
             (event_handling_needed, "eventHandlingNeeded"),
             (terminate_simulation, "terminateSimulation"),
@@ -752,13 +618,13 @@ pub unsafe fn do_step<M: Model>(
         }
         // After a terminate request the out-arguments still say where the FMU is and that
         // it wants to end.
-        let stepped = if inner.inst.terminate_requested() {
+        let stepped = if inst.terminate_requested() {
             Err(Failure::error(format!(
                 "the model asked to end the simulation at t = {} (terminateSimulation was true); call fmi3Terminate (or restore an FMU state)",
-                inner.inst.time()
+                inst.time()
             )))
         } else {
-            inner.inst.step(tc, h)
+            inst.step(tc, h)
         };
         let result = match stepped {
             Ok(Stepped::Done(success)) => Ok(success),
@@ -767,7 +633,7 @@ pub unsafe fn do_step<M: Model>(
                     "the model asks to end the simulation there (terminateSimulation = true)"
                         .to_string()
                 } else {
-                    inner.inst.continue_after_discard();
+                    inst.continue_after_discard();
                     format!(
                         "the instance stays in Step Mode at t = {}: go on from there with a smaller step, or restore an FMU state",
                         cut.reached
@@ -781,9 +647,9 @@ pub unsafe fn do_step<M: Model>(
         // as `false` is the C `bool` 0.
         unsafe {
             event_handling_needed.write(false);
-            terminate_simulation.write(inner.inst.terminate_requested());
+            terminate_simulation.write(inst.terminate_requested());
             early_return.write(false);
-            last_successful_time.write(inner.inst.time());
+            last_successful_time.write(inst.time());
         }
         result
     })
@@ -814,13 +680,13 @@ unsafe fn write_out<T>(p: *mut T, value: T, what: &str) -> Answer {
 pub unsafe fn get_fmu_state<M: Model>(c: fmi3Instance, state: *mut fmi3FMUState) -> fmi3Status {
     // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
     let shell = unsafe { shell::<M>(c) };
-    call(shell, "fmi3GetFMUState", Allowed::FMU_STATE, |inner, _| {
+    call(shell, "fmi3GetFMUState", Allowed::FMU_STATE, |inst, _| {
         if state.is_null() {
             return Err(Failure::error("FMUState is NULL"));
         }
         // SAFETY: non-NULL and readable per the contract.
         let existing = unsafe { state.read() };
-        let handle = inner.inst.get_fmu_state(existing)?;
+        let handle = inst.get_fmu_state(existing)?;
         // SAFETY: non-NULL and writable per the contract.
         unsafe { write_out(state, handle, "FMUState") }
     })
@@ -835,7 +701,7 @@ pub unsafe fn set_fmu_state<M: Model>(c: fmi3Instance, state: fmi3FMUState) -> f
         shell,
         "fmi3SetFMUState",
         Allowed::FMU_STATE,
-        |inner, shell| inner.inst.set_fmu_state(state, &shell.log),
+        |inst, shell| inst.set_fmu_state(state, &shell.log),
     )
 }
 
@@ -846,12 +712,12 @@ pub unsafe fn set_fmu_state<M: Model>(c: fmi3Instance, state: fmi3FMUState) -> f
 pub unsafe fn free_fmu_state<M: Model>(c: fmi3Instance, state: *mut fmi3FMUState) -> fmi3Status {
     // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
     let shell = unsafe { shell::<M>(c) };
-    call(shell, "fmi3FreeFMUState", Allowed::FMU_STATE, |inner, _| {
+    call(shell, "fmi3FreeFMUState", Allowed::FMU_STATE, |inst, _| {
         if state.is_null() {
             return Err(Failure::error("FMUState is NULL"));
         }
         // SAFETY: non-NULL and readable per the contract.
-        inner.inst.free_fmu_state(unsafe { state.read() })?;
+        inst.free_fmu_state(unsafe { state.read() })?;
         // SAFETY: non-NULL and writable per the contract.
         unsafe { write_out(state, std::ptr::null_mut(), "FMUState") }
     })
@@ -870,8 +736,8 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
         shell,
         "fmi3SerializedFMUStateSize",
         Allowed::FMU_STATE,
-        |inner, _| {
-            let n = inner.inst.serialized_fmu_state(state)?.len();
+        |inst, _| {
+            let n = inst.serialized_fmu_state(state)?.len();
             // SAFETY: NULL-checked by `write_out`, writable per the contract.
             unsafe { write_out(size, n, "size") }
         },
@@ -892,8 +758,8 @@ pub unsafe fn serialize_fmu_state<M: Model>(
         shell,
         "fmi3SerializeFMUState",
         Allowed::FMU_STATE,
-        |inner, _| {
-            let data = inner.inst.serialized_fmu_state(state)?;
+        |inst, _| {
+            let data = inst.serialized_fmu_state(state)?;
             if size != data.len() {
                 return Err(Failure::error(format!(
                     "size = {size}, but fmi3SerializedFMUStateSize is {}",
@@ -926,13 +792,13 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
         shell,
         "fmi3DeserializeFMUState",
         Allowed::FMU_STATE,
-        |inner, _| {
+        |inst, _| {
             if state.is_null() {
                 return Err(Failure::error("FMUState is NULL"));
             }
             // SAFETY: `size` readable bytes per the contract.
             let data = unsafe { slice_in(bytes, size, "serializedState[]") }?;
-            let handle = inner.inst.deserialize_fmu_state(data)?;
+            let handle = inst.deserialize_fmu_state(data)?;
             // SAFETY: non-NULL and writable per the contract.
             unsafe { write_out(state, handle, "FMUState") }
         },
@@ -966,7 +832,7 @@ pub unsafe fn unsupported<M: Model>(
 pub unsafe fn state_of<M: Model>(c: fmi3Instance) -> Option<State> {
     // SAFETY: this function has the same contract as the callee.
     let shell = unsafe { shell::<M>(c) }?;
-    let _busy = shell.enter()?;
+    let _busy = Busy::enter(&shell.busy)?;
     // SAFETY: exclusive while `_busy` is held.
-    Some(unsafe { &*shell.inner.get() }.state())
+    Some(State::of(unsafe { &*shell.inner.get() }.state()))
 }

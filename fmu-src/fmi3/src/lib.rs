@@ -1,6 +1,7 @@
-//! FMI 3.0 Co-Simulation export skin over the fmi2 layer's instance core.
+//! FMI 3.0 Co-Simulation export skin over the version-independent core, `fmi_core`.
 //!
-//! A model crate's `impl fmi2::Model` and its `variables!` declaration stay the one source:
+//! A model crate's `impl fmi2::Model` (the core's `Model`, re-exported by fmi2) and its
+//! `variables!` declaration stay the one source:
 //! a thin `cdylib` crate says `fmi3::export_fmu3!(TheModel);` and gets every function of
 //! `fmi3Functions.h`. This crate holds only what FMI 3.0 changes:
 //!
@@ -9,8 +10,9 @@
 //! - [`capabilities`]: the `<CoSimulation>` flags the skin implements;
 //! - [`state`]: the FMI 3.0 Co-Simulation state machine (no Event Mode);
 //! - [`logger`]: the FMI 3.0 `logMessage` callback (not variadic), with the 2.0 filter rules;
-//! - `ffi` (hidden): pointer checks, `catch_unwind`, status mapping, and the adapter onto
-//!   `fmi2::instance::Instance` (life cycle, checked get/set, DoStep) behind [`export_fmu3!`].
+//! - `ffi` (hidden): pointer checks and the adapter onto the core's `Instance` (life cycle,
+//!   checked get/set, DoStep, FMU states) under the core's `boundary::guarded`, behind
+//!   [`export_fmu3!`].
 //!
 //! Like the fmi2 layer: no global mutable state, every instance a heap object reached only
 //! through its `fmi3Instance`, one call at a time per instance (a concurrent second call is
@@ -27,6 +29,6 @@ pub mod ffi;
 pub mod logger;
 pub mod state;
 
-/// Re-exported for [`export_fmu3!`], so model crates need not name `fmi2` paths themselves.
+/// Re-exported for [`export_fmu3!`], so model crates need not name the core themselves.
 #[doc(hidden)]
-pub use fmi2;
+pub use fmi_core;

@@ -8,7 +8,7 @@
 //! NULL callback is never called; nothing is formatted unless sent.
 //! FMI 3.0's callback is not printf-style, so the text is passed as it is (NULs replaced).
 
-use fmi2::logging::{CategoryFilter, LogCategory, LogSink, Status};
+use fmi_core::log::{CategoryFilter, LogCategory, LogSink, Status};
 use std::ffi::CString;
 
 use crate::abi::{c_void, fmi3LogMessageCallback};

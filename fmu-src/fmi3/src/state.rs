@@ -25,8 +25,8 @@ impl State {
     /// (`terminateSimulation = true`), and the instance is then still in Step Mode, where
     /// fmi3DoStep refuses to go on (`ffi::do_step`). The core never enters stepInProgress or
     /// stepCanceled (no asynchronous steps).
-    pub const fn of(core: fmi2::state::State) -> State {
-        use fmi2::state::State as Core;
+    pub const fn of(core: fmi_core::state::State) -> State {
+        use fmi_core::state::State as Core;
         match core {
             Core::Instantiated => State::Instantiated,
             Core::InitializationMode => State::InitializationMode,
@@ -134,7 +134,7 @@ mod tests {
 
     #[test]
     fn every_core_state_has_its_fmi3_state() {
-        use fmi2::state::State as Core;
+        use fmi_core::state::State as Core;
         for code in 1..=9 {
             let core = Core::from_code(code).unwrap();
             let skin = State::of(core);

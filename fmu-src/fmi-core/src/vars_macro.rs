@@ -349,7 +349,7 @@ impl Field for bool {
 /// The doc comment of a line becomes its XML description. It generates:
 /// - `pub struct Name { pub field: f64 | i32 | bool, .. }` (derives `Clone, Debug, PartialEq`;
 ///   field names may be non-snake-case, e.g. `T_wire`);
-/// - `impl fmi2::Variables for Name`: `TABLE` (the variables in the order written), `start()`
+/// - `impl fmi_core::Variables for Name` (models write `fmi2::variables!` and `fmi2::Variables`, the re-exports): `TABLE` (the variables in the order written), `start()`
 ///   (declared starts; variables without one, i.e. calculated ones, start at 0/false),
 ///   get/set by value reference, and `save`/`load` for FMU states;
 /// - a compile-time check of the table: duplicate names or value references, illegal
@@ -357,7 +357,7 @@ impl Field for bool {
 ///   forbidden `start`, `start` outside `[min, max]`, `deps` on undeclared VRs.
 ///
 /// ```
-/// fmi2::variables! {
+/// fmi_core::variables! {
 ///     /// Variables of a gain block.
 ///     pub struct GainVars {
 ///         /// the input signal
@@ -370,7 +370,7 @@ impl Field for bool {
 ///         n_steps: Integer { vr: 5, causality: Output, variability: Discrete, initial: Calculated },
 ///     }
 /// }
-/// use fmi2::Variables;
+/// use fmi_core::Variables;
 /// let v = GainVars::start();
 /// assert_eq!((v.u, v.y, v.k, v.saturate, v.n_steps), (0.0, 0.0, 2.0, false, 0));
 /// assert_eq!(GainVars::TABLE[2].description, "gain");
@@ -382,7 +382,7 @@ impl Field for bool {
 /// A mistake is a compile error, e.g. a value reference used twice:
 ///
 /// ```compile_fail
-/// fmi2::variables! {
+/// fmi_core::variables! {
 ///     pub struct Bad {
 ///         a: Real { vr: 1, causality: Input, variability: Continuous, start: 0.0 },
 ///         b: Real { vr: 1, causality: Output, variability: Continuous },
@@ -393,7 +393,7 @@ impl Field for bool {
 /// or `initial` on an input:
 ///
 /// ```compile_fail
-/// fmi2::variables! {
+/// fmi_core::variables! {
 ///     pub struct Bad {
 ///         a: Real { vr: 1, causality: Input, variability: Continuous, initial: Exact, start: 0.0 },
 ///     }
@@ -403,7 +403,7 @@ impl Field for bool {
 /// or a key that does not exist for the type:
 ///
 /// ```compile_fail
-/// fmi2::variables! {
+/// fmi_core::variables! {
 ///     pub struct Bad {
 ///         a: Boolean { vr: 1, causality: Input, variability: Discrete, start: true, unit: "m" },
 ///     }

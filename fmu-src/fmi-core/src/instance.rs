@@ -1,12 +1,12 @@
-//! One FMU instance in safe Rust: life cycle, checked variable access, stepping. The C
-//! boundary (`ffi`) turns pointers into slices, checks the call against the state machine,
-//! and calls these methods; every `Err` here becomes a logged `fmi2Error` (or `fmi2Discard`).
+//! One FMU instance in safe Rust: life cycle, checked variable access, stepping. Each skin's
+//! C boundary turns pointers into slices, checks the call against its state table, and
+//! calls these methods; every `Err` here becomes a logged Error (or Discard) status.
 
 use std::path::{Path, PathBuf};
 
 use crate::decl::{Causality, VarType, Variable};
 use crate::fmu_state::FmuStates;
-use crate::logging::{LogSink, Status};
+use crate::log::{LogSink, Status};
 use crate::model::{Model, StepOutcome, Variables};
 use crate::state::{State, check_settable};
 
@@ -441,6 +441,13 @@ impl<M: Model> Instance<M> {
     /// A panic: nothing but FreeInstance remains.
     pub fn enter_fatal(&mut self) {
         self.state = State::Fatal;
+    }
+
+    /// Number of FMU states this instance holds (for tests of FreeInstance/FreeFMUstate;
+    /// feature `test-support` only).
+    #[cfg(feature = "test-support")]
+    pub fn live_fmu_states(&self) -> usize {
+        self.fmu_states.len()
     }
 
     /// Whether the last step ended with the model asking to stop the simulation.

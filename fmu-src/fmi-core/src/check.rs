@@ -7,7 +7,7 @@
 //! "`T_wire` (vr 1): duplicate value reference, also used by `phi`".
 
 use crate::decl::{Causality, Dependencies, Initial, ModelDecl, VarType, Variability, Variable};
-use crate::logging::LogCategory;
+use crate::log::LogCategory;
 use crate::model::{Model, Variables};
 
 /// The first thing wrong with a declaration.
@@ -590,7 +590,7 @@ pub fn check_model<M: Model>() -> Result<(), String> {
 mod tests {
     use super::*;
     use crate::decl::{DefaultExperiment, Unit};
-    use crate::logging::STANDARD_LOG_CATEGORIES;
+    use crate::log::STANDARD_LOG_CATEGORIES;
 
     const fn real(
         name: &'static str,

@@ -1,0 +1,231 @@
+//! What the core logs and how it is filtered, for both skins: the categories
+//! ([`LogCategory`], [`STANDARD_LOG_CATEGORIES`]), the statuses, the per-category filter
+//! ([`CategoryFilter`]) and the sink the core writes to ([`LogSink`]), which each skin's
+//! logger implements (FMI 2.0: the variadic `"%s"` logger; FMI 3.0: `logMessage`).
+//!
+//! Filter rules: each category is switched on its own; `loggingOn` of instantiation switches
+//! all of them, except that `logStatusError` and `logStatusFatal` start on even with
+//! `loggingOn = false` (errors are not debug output); SetDebugLogging with categories
+//! switches exactly the listed ones and leaves the others as they were (`logAll` stands for
+//! all of them), and without categories switches all, the error categories too (as the
+//! Reference FMUs do).
+
+use std::ffi::CStr;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use crate::check::category_index;
+
+/// The categories the layer logs in. Declare them all in `ModelDecl::log_categories`
+/// (simplest: `log_categories: fmi2::STANDARD_LOG_CATEGORIES`); `export_fmu!` checks that.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LogCategory {
+    /// life-cycle events: instantiation, initialization, reset, FMU-state restore
+    Events,
+    StatusWarning,
+    /// an unsupported status kind was asked for
+    StatusDiscard,
+    StatusError,
+    StatusFatal,
+    /// switching it switches every category (it is an alias; nothing is logged in it)
+    All,
+}
+
+impl LogCategory {
+    pub const ALL: [LogCategory; 6] = [
+        LogCategory::Events,
+        LogCategory::StatusWarning,
+        LogCategory::StatusDiscard,
+        LogCategory::StatusError,
+        LogCategory::StatusFatal,
+        LogCategory::All,
+    ];
+
+    pub const fn name(self) -> &'static str {
+        match self {
+            LogCategory::Events => "logEvents",
+            LogCategory::StatusWarning => "logStatusWarning",
+            LogCategory::StatusDiscard => "logStatusDiscard",
+            LogCategory::StatusError => "logStatusError",
+            LogCategory::StatusFatal => "logStatusFatal",
+            LogCategory::All => "logAll",
+        }
+    }
+
+    pub const fn c_name(self) -> &'static CStr {
+        match self {
+            LogCategory::Events => c"logEvents",
+            LogCategory::StatusWarning => c"logStatusWarning",
+            LogCategory::StatusDiscard => c"logStatusDiscard",
+            LogCategory::StatusError => c"logStatusError",
+            LogCategory::StatusFatal => c"logStatusFatal",
+            LogCategory::All => c"logAll",
+        }
+    }
+}
+
+/// `(name, description)` of the layer's categories, in the form `ModelDecl` wants. The names
+/// are those suggested by the FMI 2.0 spec (2.2.4).
+pub const STANDARD_LOG_CATEGORIES: &[(&str, &str)] = &[
+    (
+        "logEvents",
+        "Life-cycle events: instantiation, initialization, reset, FMU-state restore",
+    ),
+    (
+        "logStatusWarning",
+        "Messages of calls that return fmi2Warning",
+    ),
+    (
+        "logStatusDiscard",
+        "Messages of calls that return fmi2Discard",
+    ),
+    (
+        "logStatusError",
+        "Messages of calls that return fmi2Error (on unless switched off)",
+    ),
+    (
+        "logStatusFatal",
+        "Messages of calls that return fmi2Fatal (on unless switched off)",
+    ),
+    ("logAll", "All messages"),
+];
+
+/// Statuses the layer reports; the numbers are `fmi2Status` (and `fmi3Status`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Status {
+    Ok = 0,
+    Warning = 1,
+    Discard = 2,
+    Error = 3,
+    Fatal = 4,
+}
+
+impl Status {
+    /// The C value: `fmi2Status` and `fmi3Status` number these alike.
+    pub const fn code(self) -> i32 {
+        self as i32
+    }
+}
+
+/// Where the core's messages go (the instance's life-cycle events, warnings of its own): each
+/// skin's logger implements it, the FMI 2.0 variadic logger here and FMI 3.0's `logMessage`
+/// logger in fmi3, so the core logs the same events through either standard.
+pub trait LogSink: Send + Sync {
+    /// Whether a message of this category would be sent now (a callback exists and the
+    /// category passes the [`CategoryFilter`]).
+    fn enabled(&self, category: LogCategory) -> bool;
+    /// Sends `text` whatever the filter says.
+    fn send(&self, status: Status, category: LogCategory, text: &str);
+}
+
+impl dyn LogSink + '_ {
+    /// Formats and sends `text()` only if its category passes.
+    pub fn log_with(&self, status: Status, category: LogCategory, text: impl FnOnce() -> String) {
+        if self.enabled(category) {
+            self.send(status, category, &text());
+        }
+    }
+
+    pub fn event(&self, text: impl FnOnce() -> String) {
+        self.log_with(Status::Ok, LogCategory::Events, text);
+    }
+
+    pub fn warning(&self, text: impl FnOnce() -> String) {
+        self.log_with(Status::Warning, LogCategory::StatusWarning, text);
+    }
+}
+
+/// Which of the declared log categories are on: the rules both skins share (the FMI 2.0
+/// logger here, the FMI 3.0 `logMessage` logger in fmi3). Each category is switched on its
+/// own; see the module documentation.
+#[derive(Debug)]
+pub struct CategoryFilter {
+    /// the declaration's categories; bit `i` of `enabled` is `categories[i]`
+    categories: &'static [(&'static str, &'static str)],
+    enabled: AtomicU64,
+    /// bit of each [`LogCategory`] in `enabled` (0 when undeclared, which `check` forbids)
+    bits: [u64; 6],
+}
+
+impl CategoryFilter {
+    /// `loggingOn` of instantiation: all categories, or (off) only the error categories.
+    pub fn new(categories: &'static [(&'static str, &'static str)], logging_on: bool) -> Self {
+        let mut bits = [0u64; 6];
+        for (k, cat) in LogCategory::ALL.iter().enumerate() {
+            if let Some(i) = category_index(categories, cat.name())
+                && i < 64
+            {
+                bits[k] = 1 << i;
+            }
+        }
+        let filter = CategoryFilter {
+            categories,
+            enabled: AtomicU64::new(0),
+            bits,
+        };
+        let on = if logging_on {
+            filter.all_bits()
+        } else {
+            filter.bits[LogCategory::StatusError as usize]
+                | filter.bits[LogCategory::StatusFatal as usize]
+        };
+        filter.enabled.store(on, Ordering::Relaxed);
+        filter
+    }
+
+    fn all_bits(&self) -> u64 {
+        match self.categories.len() {
+            0 => 0,
+            n if n >= 64 => u64::MAX,
+            n => (1u64 << n) - 1,
+        }
+    }
+
+    /// SetDebugLogging with no categories: all on or all off.
+    pub fn set_all(&self, on: bool) {
+        let bits = if on { self.all_bits() } else { 0 };
+        self.enabled.store(bits, Ordering::Relaxed);
+    }
+
+    /// SetDebugLogging(loggingOn, n > 0, names): the named categories are switched on
+    /// (`on`) or off, the others keep their setting. An unknown name changes nothing; the
+    /// known names of the same call take effect all the same, and the answer is the warning
+    /// for the master naming the unknown ones.
+    pub fn set_categories<'a>(
+        &self,
+        on: bool,
+        names: impl Iterator<Item = &'a [u8]>,
+    ) -> Option<String> {
+        let mut mask = 0u64;
+        let mut unknown = Vec::new();
+        for name in names {
+            let found = self
+                .categories
+                .iter()
+                .position(|(declared, _)| declared.as_bytes() == name);
+            match found {
+                Some(_) if name == LogCategory::All.name().as_bytes() => mask |= self.all_bits(),
+                Some(i) if i < 64 => mask |= 1 << i,
+                _ => unknown.push(format!("\"{}\"", String::from_utf8_lossy(name))),
+            }
+        }
+        if on {
+            self.enabled.fetch_or(mask, Ordering::Relaxed);
+        } else {
+            self.enabled.fetch_and(!mask, Ordering::Relaxed);
+        }
+        if unknown.is_empty() {
+            return None;
+        }
+        let declared: Vec<&str> = self.categories.iter().map(|c| c.0).collect();
+        Some(format!(
+            "unknown log category {} ignored; the FMU declares {}",
+            unknown.join(", "),
+            declared.join(", ")
+        ))
+    }
+
+    /// Whether messages of `category` pass.
+    pub fn passes(&self, category: LogCategory) -> bool {
+        self.enabled.load(Ordering::Relaxed) & self.bits[category as usize] != 0
+    }
+}
