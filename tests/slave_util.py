@@ -56,18 +56,23 @@ class Slave:
 
     version = 2
 
+    slave_class = FMU2Slave
+
     def __init__(self, fmu_path, instance_name, guid=None, logging_on=True):
         self.md = read_model_description(str(fmu_path))
         self.unzip_dir = extract(str(fmu_path))
         self.name = instance_name
         self.vars = {v.name: v for v in self.md.modelVariables}
-        self.fmu = FMU2Slave(
+        self.fmu = self.slave_class(
             guid=guid or self.md.guid,
             unzipDirectory=self.unzip_dir,
             modelIdentifier=self.md.coSimulation.modelIdentifier,
             instanceName=instance_name,
         )
-        self._instantiate(lambda: self.fmu.instantiate(callbacks=CALLBACKS, loggingOn=logging_on))
+        self._instantiate(lambda: self.instantiate(logging_on))
+
+    def instantiate(self, logging_on):
+        self.fmu.instantiate(callbacks=CALLBACKS, loggingOn=logging_on)
 
     def _instantiate(self, instantiate):
         """Runs `instantiate`; if it fails, unloads the library and its directory first."""
@@ -147,9 +152,12 @@ class Slave:
         return self.fmu.fmi2SetDebugLogging(self.fmu.component, fmi2True if on else fmi2False,
                                             len(categories), names)
 
+    def free_instance(self):
+        self.fmu.fmi2FreeInstance(self.fmu.component)
+
     def close(self):
         try:
-            self.fmu.fmi2FreeInstance(self.fmu.component)
+            self.free_instance()
         finally:
             self.fmu.freeLibrary()
             shutil.rmtree(self.unzip_dir, ignore_errors=True)
@@ -168,19 +176,10 @@ class Slave3(Slave):
 
     version = 3
 
-    def __init__(self, fmu_path, instance_name, guid=None, logging_on=True):
-        self.md = read_model_description(str(fmu_path))
-        self.unzip_dir = extract(str(fmu_path))
-        self.name = instance_name
-        self.vars = {v.name: v for v in self.md.modelVariables}
-        self.fmu = FMU3Slave(
-            guid=guid or self.md.guid,
-            unzipDirectory=self.unzip_dir,
-            modelIdentifier=self.md.coSimulation.modelIdentifier,
-            instanceName=instance_name,
-        )
-        self._instantiate(lambda: self.fmu.instantiate(
-            loggingOn=logging_on, logMessage=_recorder(instance_name)))
+    slave_class = FMU3Slave
+
+    def instantiate(self, logging_on):
+        self.fmu.instantiate(loggingOn=logging_on, logMessage=_recorder(self.name))
 
     @staticmethod
     def func(name):
@@ -213,12 +212,8 @@ class Slave3(Slave):
         return self.fmu.fmi3SetDebugLogging(self.fmu.component, fmi3Boolean(on),
                                             len(categories), names)
 
-    def close(self):
-        try:
-            self.fmu.fmi3FreeInstance(self.fmu.component)
-        finally:
-            self.fmu.freeLibrary()
-            shutil.rmtree(self.unzip_dir, ignore_errors=True)
+    def free_instance(self):
+        self.fmu.fmi3FreeInstance(self.fmu.component)
 
 
 def open_slave(fmu_path, instance_name, **kwargs):

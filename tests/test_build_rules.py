@@ -62,6 +62,10 @@ def test_release_fmus_link_no_counting_allocator():
             if m.get("reason") == "compiler-artifact" and m["target"]["name"] == "fmi2"]
     assert len(fmi2) == 1, "one fmi2 library for the three FMUs"
     assert TEST_FEATURE not in fmi2[0]["features"]
+    # the core's test hook (Instance::live_fmu_states) is behind the same feature
+    core = [m for m in messages
+            if m.get("reason") == "compiler-artifact" and m["target"]["name"] == "fmi_core"]
+    assert len(core) == 1 and TEST_FEATURE not in core[0]["features"], core
     rlib = next(f for f in fmi2[0]["filenames"] if f.endswith(".rlib"))
     # The release profile's LTO leaves LLVM bitcode in the rlib, which binutils' nm cannot
     # read; the bitcode's string table still holds every function's mangled name, so the bytes
@@ -70,6 +74,8 @@ def test_release_fmus_link_no_counting_allocator():
     # ffi::outstanding_fmu_states has no code in the rlib either way; its #[cfg] keeps it out.
     with open(rlib, "rb") as f:
         content = f.read()
-    assert b"3uri12resource_dir" in content, "the search must find the crate's own functions, or it proves nothing"
+    # (a function of fmi2's own; the version-independent code is in fmi-core's rlib since the
+    # core was extracted)
+    assert b"3ffi12illegal_call" in content, "the search must find the crate's own functions, or it proves nothing"
     for needle in (b"11alloc_count", b"alloc_count..CountingAllocator"):
         assert needle not in content, f"{needle.decode()} is in the fmi2 library of the release FMUs"

@@ -11,14 +11,11 @@ use crate::api::Api;
 use crate::check;
 use crate::input::Input;
 use crate::logger::{Sink, callbacks};
+use crate::memory::Memory;
 use crate::values::{self, Base};
 
 /// Calls per input at most, so one input stays fast.
 const MAX_CALLS: usize = 256;
-/// FMU-state handles remembered (live, freed or made up).
-const MAX_HANDLES: usize = 16;
-/// Serialized states remembered for DeSerialize and mutation.
-const MAX_BLOBS: usize = 4;
 /// Largest serialized state copied (bytes); the finger's is about 130 KiB.
 const MAX_BLOB: usize = 1 << 20;
 /// Array lengths passed (with arrays that long), and the length passed with NULL arrays.
@@ -39,8 +36,7 @@ struct Driver<'a, M: Model> {
     guid: CString,
     categories: Vec<CString>,
     slots: [Option<Slot>; 2],
-    handles: Vec<fmi2FMUstate>,
-    blobs: Vec<Vec<u8>>,
+    mem: Memory,
     _model: std::marker::PhantomData<M>,
 }
 
@@ -52,8 +48,7 @@ pub fn run<M: Model>(api: &Api, data: &[u8]) {
         guid: CString::new(fmi2::decl::guid_str(M::GUID)).expect("GUID has no NUL"),
         categories: values::categories::<M>(),
         slots: [None, None],
-        handles: Vec::new(),
-        blobs: Vec::new(),
+        mem: Memory::default(),
         _model: std::marker::PhantomData,
     };
     check_constants(api);
@@ -76,9 +71,6 @@ fn check_constants(api: &Api) {
     }
 }
 
-/// A made-up FMU-state handle: never returned by any FMU.
-const BOGUS_HANDLE: usize = 0x7fff_dead_bee0;
-
 impl<M: Model> Driver<'_, M> {
     /// A component argument: one of the two slots (NULL when empty) or NULL.
     fn component(&self, inp: &mut Input) -> (usize, fmi2Component) {
@@ -94,33 +86,6 @@ impl<M: Model> Driver<'_, M> {
             4 => (0, self.slots[0].as_ref().map_or(ptr::null_mut(), |s| s.c)),
             _ => (0, ptr::null_mut()),
         }
-    }
-
-    /// An FMU-state handle argument: NULL, a remembered one (maybe freed or of the other
-    /// instance) or a made-up one.
-    fn handle(&self, inp: &mut Input) -> fmi2FMUstate {
-        match inp.below(8) {
-            0 => ptr::null_mut(),
-            1 => BOGUS_HANDLE as fmi2FMUstate,
-            _ if self.handles.is_empty() => ptr::null_mut(),
-            _ => self.handles[inp.below(self.handles.len())],
-        }
-    }
-
-    fn remember(&mut self, h: fmi2FMUstate) {
-        if !h.is_null() && !self.handles.contains(&h) {
-            if self.handles.len() == MAX_HANDLES {
-                self.handles.remove(0);
-            }
-            self.handles.push(h);
-        }
-    }
-
-    fn remember_blob(&mut self, b: Vec<u8>) {
-        if self.blobs.len() == MAX_BLOBS {
-            self.blobs.remove(0);
-        }
-        self.blobs.push(b);
     }
 
     fn string(&self, inp: &mut Input) -> *const fmi2Char {
@@ -228,7 +193,7 @@ impl<M: Model> Driver<'_, M> {
             }
             18 => {
                 let mut h = if inp.bool() {
-                    self.handle(inp)
+                    self.mem.handle(inp)
                 } else {
                     ptr::null_mut()
                 };
@@ -239,15 +204,15 @@ impl<M: Model> Driver<'_, M> {
                 };
                 let s = check("fmi2GetFMUstate", unsafe { (api.get_fmu_state)(c, out) });
                 if s == fmi2OK {
-                    self.remember(h);
+                    self.mem.remember(h);
                 }
             }
             19 => {
-                let h = self.handle(inp);
+                let h = self.mem.handle(inp);
                 check("fmi2SetFMUstate", unsafe { (api.set_fmu_state)(c, h) });
             }
             20 => {
-                let mut h = self.handle(inp);
+                let mut h = self.mem.handle(inp);
                 let out = if inp.below(8) == 0 {
                     ptr::null_mut()
                 } else {
@@ -256,7 +221,7 @@ impl<M: Model> Driver<'_, M> {
                 check("fmi2FreeFMUstate", unsafe { (api.free_fmu_state)(c, out) });
             }
             21 => {
-                let h = self.handle(inp);
+                let h = self.mem.handle(inp);
                 let mut size = 0usize;
                 let out = if inp.below(8) == 0 {
                     ptr::null_mut()
@@ -269,7 +234,7 @@ impl<M: Model> Driver<'_, M> {
             }
             22 => self.serialize(inp, c),
             23 => {
-                let blob = self.blob(inp);
+                let blob = self.mem.blob(inp);
                 self.deserialize(inp, c, &blob);
             }
             24 => {
@@ -576,46 +541,23 @@ impl<M: Model> Driver<'_, M> {
     /// Serializes a handle into a buffer of the size the FMU asked for, or a wrong size
     /// (never longer than the buffer).
     fn serialize(&mut self, inp: &mut Input, c: fmi2Component) {
-        let h = self.handle(inp);
-        let mut size = 0usize;
-        // SAFETY: `c` NULL or live, `size` a local.
-        let s = check("fmi2SerializedFMUstateSize", unsafe {
-            (self.api.serialized_fmu_state_size)(c, h, &mut size)
-        });
-        let size = if s == fmi2OK { size.min(MAX_BLOB) } else { 64 };
-        let asked = match inp.below(6) {
-            0 => size.saturating_sub(1 + inp.below(32)),
-            1 => 0,
-            _ => size,
-        };
-        let mut buf = vec![0u8; size.max(asked)];
-        let bp = if inp.below(8) == 0 {
-            ptr::null_mut()
-        } else {
-            buf.as_mut_ptr() as *mut fmi2Byte
-        };
-        // SAFETY: `buf` holds at least `asked` bytes.
-        let s = check("fmi2SerializeFMUstate", unsafe {
-            (self.api.serialize_fmu_state)(c, h, bp, asked)
-        });
-        if s == fmi2OK && !bp.is_null() {
-            buf.truncate(asked);
-            self.remember_blob(buf);
-        }
-    }
-
-    /// A remembered serialized state (or raw input bytes when there is none yet).
-    fn blob(&self, inp: &mut Input) -> Vec<u8> {
-        if self.blobs.is_empty() || inp.below(8) == 0 {
-            inp.bytes(255).to_vec()
-        } else {
-            self.blobs[inp.below(self.blobs.len())].clone()
+        let h = self.mem.handle(inp);
+        let api = self.api;
+        let blob = serialize_via(
+            inp,
+            // SAFETY: `c` NULL or live, `size` a local.
+            |size| unsafe { check("fmi2SerializedFMUstateSize", (api.serialized_fmu_state_size)(c, h, size)) } == fmi2OK,
+            // SAFETY: `bp` is NULL or holds at least `n` bytes (serialize_via's promise).
+            |bp, n| unsafe { check("fmi2SerializeFMUstate", (api.serialize_fmu_state)(c, h, bp.cast(), n)) } == fmi2OK,
+        );
+        if let Some(b) = blob {
+            self.mem.remember_blob(b);
         }
     }
 
     fn deserialize(&mut self, inp: &mut Input, c: fmi2Component, bytes: &[u8]) {
         let mut h = if inp.below(4) == 0 {
-            self.handle(inp)
+            self.mem.handle(inp)
         } else {
             ptr::null_mut()
         };
@@ -634,14 +576,14 @@ impl<M: Model> Driver<'_, M> {
             (self.api.deserialize_fmu_state)(c, bp, n, out)
         });
         if s == fmi2OK {
-            self.remember(h);
+            self.mem.remember(h);
         }
     }
 
     /// A remembered serialized state with a few bytes changed, cut or appended, its
     /// checksum optionally recomputed so the decoder's later checks are reached too.
     fn mutate_and_deserialize(&mut self, inp: &mut Input, c: fmi2Component) {
-        let mut bytes = self.blob(inp);
+        let mut bytes = self.mem.blob(inp);
         crate::deserialize::mutate(inp, &mut bytes);
         self.deserialize(inp, c, &bytes);
     }
@@ -652,6 +594,40 @@ pub fn trace(line: impl FnOnce() -> String) {
     static ON: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
     if *ON.get_or_init(|| std::env::var_os("SMA_FUZZ_TRACE").is_some()) {
         eprintln!("{}", line());
+    }
+}
+
+/// Serialize with the size asked first: into a buffer of that size, a shorter one, an empty
+/// one or NULL. `size_of` writes the size and says whether it answered OK; `write` gets a
+/// buffer (NULL or at least `n` bytes) and `n`, and says whether it answered OK. The bytes
+/// of an OK serialization, to remember.
+pub(crate) fn serialize_via(
+    inp: &mut Input,
+    size_of: impl FnOnce(&mut usize) -> bool,
+    write: impl FnOnce(*mut u8, usize) -> bool,
+) -> Option<Vec<u8>> {
+    let mut size = 0usize;
+    let size = if size_of(&mut size) {
+        size.min(MAX_BLOB)
+    } else {
+        64
+    };
+    let asked = match inp.below(6) {
+        0 => size.saturating_sub(1 + inp.below(32)),
+        1 => 0,
+        _ => size,
+    };
+    let mut buf = vec![0u8; size.max(asked)];
+    let bp = if inp.below(8) == 0 {
+        ptr::null_mut()
+    } else {
+        buf.as_mut_ptr()
+    };
+    if write(bp, asked) && !bp.is_null() {
+        buf.truncate(asked);
+        Some(buf)
+    } else {
+        None
     }
 }
 

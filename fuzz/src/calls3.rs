@@ -15,16 +15,13 @@ use fmi3::abi::*;
 use fmi3::decl3::TIME_VR;
 
 use crate::api3::Api3;
-use crate::calls::{array_arg, trace};
+use crate::calls::{array_arg, serialize_via, trace};
 use crate::input::Input;
+use crate::memory::Memory;
 use crate::values::{self, Base};
 
 const MAX_CALLS: usize = 256;
-const MAX_HANDLES: usize = 16;
-const MAX_BLOBS: usize = 4;
-const MAX_BLOB: usize = 1 << 20;
 const MAX_N: usize = 4;
-const BOGUS_HANDLE: usize = 0x7fff_dead_bee0;
 
 /// Panics unless `s` is one of the statuses the skin may return (OK … Fatal).
 #[track_caller]
@@ -83,8 +80,7 @@ struct Driver<'a, M: Model> {
     token: CString,
     categories: Vec<CString>,
     slots: [Option<Slot>; 2],
-    handles: Vec<fmi3FMUState>,
-    blobs: Vec<Vec<u8>>,
+    mem: Memory,
     _model: std::marker::PhantomData<M>,
 }
 
@@ -96,8 +92,7 @@ pub fn run<M: Model>(api: &Api3, data: &[u8]) {
         token: CString::new(fmi3::decl3::instantiation_token::<M>()).expect("no NUL"),
         categories: values::categories::<M>(),
         slots: [None, None],
-        handles: Vec::new(),
-        blobs: Vec::new(),
+        mem: Memory::default(),
         _model: std::marker::PhantomData,
     };
     // SAFETY: returns a static NUL-terminated string.
@@ -128,24 +123,6 @@ impl<M: Model> Driver<'_, M> {
                     self.slots[slot].as_ref().map_or(ptr::null_mut(), |s| s.c),
                 )
             }
-        }
-    }
-
-    fn handle(&self, inp: &mut Input) -> fmi3FMUState {
-        match inp.below(8) {
-            0 => ptr::null_mut(),
-            1 => BOGUS_HANDLE as fmi3FMUState,
-            _ if self.handles.is_empty() => ptr::null_mut(),
-            _ => self.handles[inp.below(self.handles.len())],
-        }
-    }
-
-    fn remember(&mut self, h: fmi3FMUState) {
-        if !h.is_null() && !self.handles.contains(&h) {
-            if self.handles.len() == MAX_HANDLES {
-                self.handles.remove(0);
-            }
-            self.handles.push(h);
         }
     }
 
@@ -377,7 +354,7 @@ impl<M: Model> Driver<'_, M> {
             }
             14 => {
                 let mut h = if flag(inp) {
-                    self.handle(inp)
+                    self.mem.handle(inp)
                 } else {
                     ptr::null_mut()
                 };
@@ -387,15 +364,15 @@ impl<M: Model> Driver<'_, M> {
                     &mut h as *mut _
                 };
                 if check("fmi3GetFMUState", unsafe { (api.get_fmu_state)(c, out) }) == fmi3OK {
-                    self.remember(h);
+                    self.mem.remember(h);
                 }
             }
             15 => {
-                let h = self.handle(inp);
+                let h = self.mem.handle(inp);
                 check("fmi3SetFMUState", unsafe { (api.set_fmu_state)(c, h) });
             }
             16 => {
-                let mut h = self.handle(inp);
+                let mut h = self.mem.handle(inp);
                 let out = if inp.below(8) == 0 {
                     ptr::null_mut()
                 } else {
@@ -405,11 +382,7 @@ impl<M: Model> Driver<'_, M> {
             }
             17 => self.serialize(inp, c),
             18 => {
-                let mut bytes = if self.blobs.is_empty() || inp.below(8) == 0 {
-                    inp.bytes(255).to_vec()
-                } else {
-                    self.blobs[inp.below(self.blobs.len())].clone()
-                };
+                let mut bytes = self.mem.blob(inp);
                 if flag(inp) {
                     crate::deserialize::mutate(inp, &mut bytes);
                 }
@@ -423,7 +396,7 @@ impl<M: Model> Driver<'_, M> {
                     (api.deserialize_fmu_state)(c, bytes.as_ptr(), bytes.len(), out)
                 });
                 if s == fmi3OK {
-                    self.remember(h);
+                    self.mem.remember(h);
                 }
             }
             19 => {
@@ -489,34 +462,17 @@ impl<M: Model> Driver<'_, M> {
     }
 
     fn serialize(&mut self, inp: &mut Input, c: fmi3Instance) {
-        let h = self.handle(inp);
-        let mut size = 0usize;
-        // SAFETY: `c` NULL or live, `size` a local.
-        let s = check("fmi3SerializedFMUStateSize", unsafe {
-            (self.api.serialized_fmu_state_size)(c, h, &mut size)
-        });
-        let size = if s == fmi3OK { size.min(MAX_BLOB) } else { 64 };
-        let asked = match inp.below(6) {
-            0 => size.saturating_sub(1 + inp.below(32)),
-            1 => 0,
-            _ => size,
-        };
-        let mut buf = vec![0u8; size.max(asked)];
-        let bp = if inp.below(8) == 0 {
-            ptr::null_mut()
-        } else {
-            buf.as_mut_ptr()
-        };
-        // SAFETY: `buf` holds at least `asked` bytes.
-        let s = check("fmi3SerializeFMUState", unsafe {
-            (self.api.serialize_fmu_state)(c, h, bp, asked)
-        });
-        if s == fmi3OK && !bp.is_null() {
-            buf.truncate(asked);
-            if self.blobs.len() == MAX_BLOBS {
-                self.blobs.remove(0);
-            }
-            self.blobs.push(buf);
+        let h = self.mem.handle(inp);
+        let api = self.api;
+        let blob = serialize_via(
+            inp,
+            // SAFETY: `c` NULL or live, `size` a local.
+            |size| unsafe { check("fmi3SerializedFMUStateSize", (api.serialized_fmu_state_size)(c, h, size)) } == fmi3OK,
+            // SAFETY: `bp` is NULL or holds at least `n` bytes (serialize_via's promise).
+            |bp, n| unsafe { check("fmi3SerializeFMUState", (api.serialize_fmu_state)(c, h, bp, n)) } == fmi3OK,
+        );
+        if let Some(b) = blob {
+            self.mem.remember_blob(b);
         }
     }
 }

@@ -20,6 +20,7 @@ pub mod calls3;
 pub mod deserialize;
 pub mod input;
 pub mod logger;
+pub mod memory;
 pub mod values;
 
 use fmi2::abi::{fmi2Fatal, fmi2OK, fmi2Status};

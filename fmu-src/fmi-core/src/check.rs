@@ -111,7 +111,8 @@ impl Message {
     }
 }
 
-const fn str_eq(a: &str, b: &str) -> bool {
+/// `a == b`, usable in `const` evaluation.
+pub const fn str_eq(a: &str, b: &str) -> bool {
     let (a, b) = (a.as_bytes(), b.as_bytes());
     if a.len() != b.len() {
         return false;

@@ -7,6 +7,7 @@
 //! their GUIDs), the FMI 3.0 side adds it: the XML writer lists it, the skin answers
 //! `fmi3GetFloat64` of [`TIME_VR`] with the current time and refuses to set it.
 
+use fmi_core::check::str_eq;
 use fmi_core::decl::{Causality, ModelDecl};
 use fmi_core::model::Model;
 
@@ -24,21 +25,6 @@ pub fn instantiation_token<M: Model>() -> &'static str {
     fmi_core::decl::guid_str(M::GUID)
 }
 
-const fn same(a: &str, b: &str) -> bool {
-    let (a, b) = (a.as_bytes(), b.as_bytes());
-    if a.len() != b.len() {
-        return false;
-    }
-    let mut i = 0;
-    while i < a.len() {
-        if a[i] != b[i] {
-            return false;
-        }
-        i += 1;
-    }
-    true
-}
-
 /// The first reason `decl` cannot also be an FMI 3.0 FMU (on top of the FMI 2.0 rules of
 /// `fmi2::check`), as "`name` (vr N): what"; `None` if it can.
 pub const fn decl_problem(decl: &ModelDecl) -> Option<(&'static str, u32, &'static str)> {
@@ -52,7 +38,7 @@ pub const fn decl_problem(decl: &ModelDecl) -> Option<(&'static str, u32, &'stat
                 "uses the value reference FMI 3.0 reserves for `time`",
             ));
         }
-        if same(v.name, TIME_NAME) {
+        if str_eq(v.name, TIME_NAME) {
             return Some((
                 v.name,
                 v.vr,

@@ -20,6 +20,12 @@
 
 #![deny(clippy::undocumented_unsafe_blocks)]
 
+// As in fmi2: the panic → fmi3Fatal promise (the core's `boundary::guarded`) needs unwinding.
+#[cfg(panic = "abort")]
+compile_error!(
+    "fmi3 needs panic = \"unwind\": with panic = \"abort\" a panicking model would abort the master instead of answering fmi3Fatal (see [profile.release] in the workspace Cargo.toml)"
+);
+
 pub mod abi;
 pub mod capabilities;
 pub mod decl3;
