@@ -7,7 +7,7 @@ use std::any::Any;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use crate::instance::{Answer, Instance, Success};
+use crate::instance::{Answer, Failure, Instance, Success};
 use crate::log::{LogCategory, LogSink, Status};
 use crate::model::Model;
 
@@ -111,4 +111,25 @@ pub fn guarded<M: Model, R: Into<Success>>(
             Status::Fatal
         }
     }
+}
+
+/// Whether `n` elements of `T` at `p` can be a master's array: non-NULL, aligned, and a
+/// length that fits the address space (the skins check this before making a slice).
+pub fn check_array<T>(p: *const T, n: usize, what: &str) -> Answer {
+    if p.is_null() {
+        return Err(Failure::error(format!(
+            "{what} is NULL, but its length is {n}"
+        )));
+    }
+    if !p.is_aligned() {
+        return Err(Failure::error(format!(
+            "{what} is not aligned for its type"
+        )));
+    }
+    if n > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
+        return Err(Failure::error(format!(
+            "{what} has an impossible length {n}"
+        )));
+    }
+    Ok(())
 }

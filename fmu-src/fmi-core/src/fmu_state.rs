@@ -207,6 +207,24 @@ impl<M: Model> Instance<M> {
         self.fmu_states.bytes(handle)
     }
 
+    /// The bytes to copy for SerializeFMUState, whose buffer holds `size` bytes: refused
+    /// unless `size` is what `size_function` (the skin's SerializedFMUStateSize) answered.
+    pub fn serialized_fmu_state_of_size(
+        &self,
+        handle: *mut c_void,
+        size: usize,
+        size_function: &str,
+    ) -> Answer<&[u8]> {
+        let data = self.fmu_states.bytes(handle)?;
+        if size != data.len() {
+            return Err(Failure::error(format!(
+                "size = {size}, but {size_function} is {}",
+                data.len()
+            )));
+        }
+        Ok(data)
+    }
+
     /// `fmi2DeSerializeFMUstate`: the bytes are fully decoded (so checked) before they are
     /// accepted, always into a new snapshot (spec 2.1.8: it "constructs a copy of the FMU
     /// state"; whatever `*FMUstate` held on entry is left alone).

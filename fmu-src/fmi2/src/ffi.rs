@@ -12,7 +12,7 @@ use std::ffi::{CStr, c_char};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
-use fmi_core::boundary::{Busy, busy_message, guarded, panic_text};
+use fmi_core::boundary::{Busy, busy_message, check_array, guarded, panic_text};
 
 use crate::abi::*;
 use crate::instance::{Answer, Failure, Instance, Kind, StatusKind, Success};
@@ -129,25 +129,6 @@ unsafe fn slice_out<'a, T>(p: *mut T, n: usize, what: &str) -> Answer<&'a mut [T
     check_array(p, n, what)?;
     // SAFETY: as for `slice_in`, and the master does not alias an output array.
     Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
-}
-
-fn check_array<T>(p: *const T, n: usize, what: &str) -> Answer {
-    if p.is_null() {
-        return Err(Failure::error(format!(
-            "{what} is NULL, but its length is {n}"
-        )));
-    }
-    if !p.is_aligned() {
-        return Err(Failure::error(format!(
-            "{what} is not aligned for its type"
-        )));
-    }
-    if n > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
-        return Err(Failure::error(format!(
-            "{what} has an impossible length {n}"
-        )));
-    }
-    Ok(())
 }
 
 /// Writes an output scalar.
@@ -632,13 +613,7 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
     let shell = unsafe { shell::<M>(c) };
     call(shell, Func::SerializeFMUstate, |inst, _| {
-        let data = inst.serialized_fmu_state(state)?;
-        if size != data.len() {
-            return Err(Failure::error(format!(
-                "size = {size}, but fmi2SerializedFMUstateSize is {}",
-                data.len()
-            )));
-        }
+        let data = inst.serialized_fmu_state_of_size(state, size, "fmi2SerializedFMUstateSize")?;
         // SAFETY: `size` writable bytes per the contract.
         let out = unsafe { slice_out(bytes.cast::<u8>(), size, "serializedState[]") }?;
         out.copy_from_slice(data);

@@ -12,7 +12,7 @@ use std::ffi::{CStr, c_char};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
-use fmi_core::boundary::{Busy, busy_message, guarded, panic_text};
+use fmi_core::boundary::{Busy, busy_message, check_array, guarded, panic_text};
 use fmi_core::instance::{Answer, Failure, Instance, Kind, Stepped, Success};
 use fmi_core::model::Model;
 
@@ -94,25 +94,6 @@ fn call<M: Model, R: Into<Success>>(
         }
     };
     guarded(func, inst, &shell.log, permitted, |inst| body(inst, shell)).code()
-}
-
-fn check_array<T>(p: *const T, n: usize, what: &str) -> Answer {
-    if p.is_null() {
-        return Err(Failure::error(format!(
-            "{what} is NULL, but its length is {n}"
-        )));
-    }
-    if !p.is_aligned() {
-        return Err(Failure::error(format!(
-            "{what} is not aligned for its type"
-        )));
-    }
-    if n > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
-        return Err(Failure::error(format!(
-            "{what} has an impossible length {n}"
-        )));
-    }
-    Ok(())
 }
 
 /// `n` elements at `p`, or an error naming the argument.
@@ -759,13 +740,8 @@ pub unsafe fn serialize_fmu_state<M: Model>(
         "fmi3SerializeFMUState",
         Allowed::FMU_STATE,
         |inst, _| {
-            let data = inst.serialized_fmu_state(state)?;
-            if size != data.len() {
-                return Err(Failure::error(format!(
-                    "size = {size}, but fmi3SerializedFMUStateSize is {}",
-                    data.len()
-                )));
-            }
+            let data =
+                inst.serialized_fmu_state_of_size(state, size, "fmi3SerializedFMUStateSize")?;
             // SAFETY: `size` writable bytes per the contract.
             let out = unsafe { slice_out(bytes, size, "serializedState[]") }?;
             out.copy_from_slice(data);
