@@ -50,7 +50,9 @@ def profile(request):
 def path(dist, profile, request):
     """The FMU of `profile` in one standard: dist/<id>.fmu or dist/fmi3/<id>.fmu."""
     directory = dist if request.param == "fmi2" else os.path.join(dist, "fmi3")
-    return os.path.join(directory, f"{profile.fmu}.fmu")
+    # absolute: fmpy chdirs process-wide while it loads a library, so a relative path read
+    # by another thread at that moment would miss (SMA_FMU_DIST=dist)
+    return os.path.abspath(os.path.join(directory, f"{profile.fmu}.fmu"))
 
 
 _names = iter(range(10**6))
@@ -363,7 +365,7 @@ def test_instances_on_four_threads_match_a_single_run(path, profile):
 
 @pytest.fixture(params=["fmi2", "fmi3"])
 def directory(dist, request):
-    return dist if request.param == "fmi2" else os.path.join(dist, "fmi3")
+    return os.path.abspath(dist if request.param == "fmi2" else os.path.join(dist, "fmi3"))
 
 
 def test_half_set_limits_refuse_only_calculated_reads(directory):
