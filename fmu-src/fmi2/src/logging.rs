@@ -12,100 +12,10 @@
 //! Nothing is formatted unless it will be sent, so logging costs nothing on the happy path.
 
 use std::ffi::{CStr, CString, c_void};
-use std::sync::atomic::{AtomicU64, Ordering};
 
-use crate::abi::{fmi2CallbackFunctions, fmi2CallbackLogger, fmi2Status};
-use crate::check::category_index;
+use crate::abi::{fmi2CallbackFunctions, fmi2CallbackLogger};
 
-/// The categories the layer logs in. Declare them all in `ModelDecl::log_categories`
-/// (simplest: `log_categories: fmi2::STANDARD_LOG_CATEGORIES`); `export_fmu!` checks that.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum LogCategory {
-    /// life-cycle events: instantiation, initialization, reset, FMU-state restore
-    Events,
-    StatusWarning,
-    /// an unsupported status kind was asked for
-    StatusDiscard,
-    StatusError,
-    StatusFatal,
-    /// switching it switches every category (it is an alias; nothing is logged in it)
-    All,
-}
-
-impl LogCategory {
-    pub const ALL: [LogCategory; 6] = [
-        LogCategory::Events,
-        LogCategory::StatusWarning,
-        LogCategory::StatusDiscard,
-        LogCategory::StatusError,
-        LogCategory::StatusFatal,
-        LogCategory::All,
-    ];
-
-    pub const fn name(self) -> &'static str {
-        match self {
-            LogCategory::Events => "logEvents",
-            LogCategory::StatusWarning => "logStatusWarning",
-            LogCategory::StatusDiscard => "logStatusDiscard",
-            LogCategory::StatusError => "logStatusError",
-            LogCategory::StatusFatal => "logStatusFatal",
-            LogCategory::All => "logAll",
-        }
-    }
-
-    const fn c_name(self) -> &'static CStr {
-        match self {
-            LogCategory::Events => c"logEvents",
-            LogCategory::StatusWarning => c"logStatusWarning",
-            LogCategory::StatusDiscard => c"logStatusDiscard",
-            LogCategory::StatusError => c"logStatusError",
-            LogCategory::StatusFatal => c"logStatusFatal",
-            LogCategory::All => c"logAll",
-        }
-    }
-}
-
-/// `(name, description)` of the layer's categories, in the form `ModelDecl` wants. The names
-/// are those suggested by the FMI 2.0 spec (2.2.4).
-pub const STANDARD_LOG_CATEGORIES: &[(&str, &str)] = &[
-    (
-        "logEvents",
-        "Life-cycle events: instantiation, initialization, reset, FMU-state restore",
-    ),
-    (
-        "logStatusWarning",
-        "Messages of calls that return fmi2Warning",
-    ),
-    (
-        "logStatusDiscard",
-        "Messages of calls that return fmi2Discard",
-    ),
-    (
-        "logStatusError",
-        "Messages of calls that return fmi2Error (on unless switched off)",
-    ),
-    (
-        "logStatusFatal",
-        "Messages of calls that return fmi2Fatal (on unless switched off)",
-    ),
-    ("logAll", "All messages"),
-];
-
-/// Statuses the layer reports; the numbers are `fmi2Status`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Status {
-    Ok = 0,
-    Warning = 1,
-    Discard = 2,
-    Error = 3,
-    Fatal = 4,
-}
-
-impl Status {
-    pub const fn code(self) -> fmi2Status {
-        self as fmi2Status
-    }
-}
+pub use fmi_core::log::{CategoryFilter, LogCategory, LogSink, STANDARD_LOG_CATEGORIES, Status};
 
 /// The master's `componentEnvironment`: an opaque value we only hand back to its logger.
 #[derive(Clone, Copy, Debug)]
@@ -123,11 +33,7 @@ pub struct Logger {
     callback: fmi2CallbackLogger,
     env: Env,
     instance_name: CString,
-    /// the declaration's categories; bit `i` of `enabled` is `categories[i]`
-    categories: &'static [(&'static str, &'static str)],
-    enabled: AtomicU64,
-    /// bit of each [`LogCategory`] in `enabled` (0 when undeclared, which `check` forbids)
-    bits: [u64; 6],
+    filter: CategoryFilter,
 }
 
 impl Logger {
@@ -138,107 +44,48 @@ impl Logger {
         categories: &'static [(&'static str, &'static str)],
         logging_on: bool,
     ) -> Logger {
-        let mut bits = [0u64; 6];
-        for (k, cat) in LogCategory::ALL.iter().enumerate() {
-            if let Some(i) = category_index(categories, cat.name())
-                && i < 64
-            {
-                bits[k] = 1 << i;
-            }
-        }
-        let logger = Logger {
+        Logger {
             callback: functions.and_then(|f| f.logger),
             env: Env(functions.map_or(std::ptr::null_mut(), |f| f.componentEnvironment)),
             instance_name,
-            categories,
-            enabled: AtomicU64::new(0),
-            bits,
-        };
-        let on = if logging_on {
-            logger.all_bits()
-        } else {
-            logger.bits[LogCategory::StatusError as usize]
-                | logger.bits[LogCategory::StatusFatal as usize]
-        };
-        logger.enabled.store(on, Ordering::Relaxed);
-        logger
+            filter: CategoryFilter::new(categories, logging_on),
+        }
     }
 
     pub fn instance_name(&self) -> &CStr {
         &self.instance_name
     }
 
-    fn all_bits(&self) -> u64 {
-        match self.categories.len() {
-            0 => 0,
-            n if n >= 64 => u64::MAX,
-            n => (1u64 << n) - 1,
-        }
-    }
-
     /// `loggingOn` of Instantiate, or SetDebugLogging with no categories: all on or all off.
     pub fn set_all(&self, on: bool) {
-        let bits = if on { self.all_bits() } else { 0 };
-        self.enabled.store(bits, Ordering::Relaxed);
+        self.filter.set_all(on);
     }
 
-    /// `fmi2SetDebugLogging(loggingOn, n > 0, names)`: the named categories are switched on
-    /// (`on`) or off, the others keep their setting. An unknown name changes nothing; the
-    /// known names of the same call take effect all the same, and the answer is the warning
-    /// for the master naming the unknown ones.
+    /// `fmi2SetDebugLogging(loggingOn, n > 0, names)`: [`CategoryFilter::set_categories`].
     pub fn set_categories<'a>(
         &self,
         on: bool,
         names: impl Iterator<Item = &'a [u8]>,
     ) -> Option<String> {
-        let mut mask = 0u64;
-        let mut unknown = Vec::new();
-        for name in names {
-            let found = self
-                .categories
-                .iter()
-                .position(|(declared, _)| declared.as_bytes() == name);
-            match found {
-                Some(_) if name == LogCategory::All.name().as_bytes() => mask |= self.all_bits(),
-                Some(i) if i < 64 => mask |= 1 << i,
-                _ => unknown.push(format!("\"{}\"", String::from_utf8_lossy(name))),
-            }
-        }
-        if on {
-            self.enabled.fetch_or(mask, Ordering::Relaxed);
-        } else {
-            self.enabled.fetch_and(!mask, Ordering::Relaxed);
-        }
-        if unknown.is_empty() {
-            return None;
-        }
-        let declared: Vec<&str> = self.categories.iter().map(|c| c.0).collect();
-        Some(format!(
-            "unknown log category {} ignored; the FMU declares {}",
-            unknown.join(", "),
-            declared.join(", ")
-        ))
+        self.filter.set_categories(on, names)
     }
 
     /// Whether a message of this category would be sent now.
     pub fn enabled(&self, category: LogCategory) -> bool {
-        if self.callback.is_none() {
-            return false;
-        }
-        self.enabled.load(Ordering::Relaxed) & self.bits[category as usize] != 0
+        self.callback.is_some() && self.filter.passes(category)
     }
 
     /// Sends `text` if its category passes the filter.
     pub fn log(&self, status: Status, category: LogCategory, text: &str) {
         if self.enabled(category) {
-            self.send(status, category, text);
+            self.send_now(status, category, text);
         }
     }
 
     /// Like [`Logger::log`], but formats only if the message will be sent.
     pub fn log_with(&self, status: Status, category: LogCategory, text: impl FnOnce() -> String) {
         if self.enabled(category) {
-            self.send(status, category, &text());
+            self.send_now(status, category, &text());
         }
     }
 
@@ -246,7 +93,7 @@ impl Logger {
     /// itself (fmi2SetDebugLogging naming an unknown category), which the filter being set
     /// cannot be trusted to let through.
     pub fn warning_unfiltered(&self, text: &str) {
-        self.send(Status::Warning, LogCategory::StatusWarning, text);
+        self.send_now(Status::Warning, LogCategory::StatusWarning, text);
     }
 
     pub fn error(&self, text: &str) {
@@ -265,7 +112,7 @@ impl Logger {
         self.log_with(Status::Warning, LogCategory::StatusWarning, text);
     }
 
-    fn send(&self, status: Status, category: LogCategory, text: &str) {
+    fn send_now(&self, status: Status, category: LogCategory, text: &str) {
         let Some(callback) = self.callback else {
             return;
         };
@@ -292,6 +139,15 @@ impl Logger {
     }
 }
 
+impl LogSink for Logger {
+    fn enabled(&self, category: LogCategory) -> bool {
+        Logger::enabled(self, category)
+    }
+    fn send(&self, status: Status, category: LogCategory, text: &str) {
+        self.send_now(status, category, text);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -314,23 +170,21 @@ mod tests {
             warning.contains("\"logNope\"") && warning.contains("logEvents"),
             "{warning}"
         );
-        let events = l.bits[LogCategory::Events as usize];
-        assert_ne!(l.enabled.load(Ordering::Relaxed) & events, 0);
+        assert!(l.filter.passes(LogCategory::Events));
         assert!(
             l.set_categories(false, [b"logEvents".as_slice()].into_iter())
                 .is_none()
         );
-        assert_eq!(l.enabled.load(Ordering::Relaxed) & events, 0);
+        assert!(!l.filter.passes(LogCategory::Events));
     }
 
     #[test]
     fn errors_start_on_without_logging_on_and_events_off() {
         let l = Logger::new(None, c"x".into(), STANDARD_LOG_CATEGORIES, false);
-        let on = l.enabled.load(Ordering::Relaxed);
-        assert_ne!(on & l.bits[LogCategory::StatusError as usize], 0);
-        assert_ne!(on & l.bits[LogCategory::StatusFatal as usize], 0);
-        assert_eq!(on & l.bits[LogCategory::Events as usize], 0);
+        assert!(l.filter.passes(LogCategory::StatusError));
+        assert!(l.filter.passes(LogCategory::StatusFatal));
+        assert!(!l.filter.passes(LogCategory::Events));
         l.set_all(false);
-        assert_eq!(l.enabled.load(Ordering::Relaxed), 0);
+        assert!(LogCategory::ALL.iter().all(|c| !l.filter.passes(*c)));
     }
 }

@@ -7,8 +7,9 @@
 //! their GUIDs), the FMI 3.0 side adds it: the XML writer lists it, the skin answers
 //! `fmi3GetFloat64` of [`TIME_VR`] with the current time and refuses to set it.
 
-use fmi2::decl::{Causality, ModelDecl};
-use fmi2::model::Model;
+use fmi_core::check::str_eq;
+use fmi_core::decl::{Causality, ModelDecl};
+use fmi_core::model::Model;
 
 /// Value reference of `time`: far above every value reference the declarations use, and
 /// refused in a declaration by [`decl_problem`].
@@ -21,22 +22,7 @@ pub const TIME_DESCRIPTION: &str = "Simulation time";
 /// so the token in modelDescription.xml and the one compiled into the binary agree exactly
 /// when they come from the same declaration, as the GUID does for FMI 2.0.
 pub fn instantiation_token<M: Model>() -> &'static str {
-    fmi2::decl::guid_str(M::GUID)
-}
-
-const fn same(a: &str, b: &str) -> bool {
-    let (a, b) = (a.as_bytes(), b.as_bytes());
-    if a.len() != b.len() {
-        return false;
-    }
-    let mut i = 0;
-    while i < a.len() {
-        if a[i] != b[i] {
-            return false;
-        }
-        i += 1;
-    }
-    true
+    fmi_core::decl::guid_str(M::GUID)
 }
 
 /// The first reason `decl` cannot also be an FMI 3.0 FMU (on top of the FMI 2.0 rules of
@@ -52,7 +38,7 @@ pub const fn decl_problem(decl: &ModelDecl) -> Option<(&'static str, u32, &'stat
                 "uses the value reference FMI 3.0 reserves for `time`",
             ));
         }
-        if same(v.name, TIME_NAME) {
+        if str_eq(v.name, TIME_NAME) {
             return Some((
                 v.name,
                 v.vr,

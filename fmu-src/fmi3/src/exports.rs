@@ -2,7 +2,7 @@
 
 /// Exports all 75 functions of `fmi3Functions.h` for `$model` (an `fmi2::Model`), in a
 /// `cdylib` crate of its own (one model per binary; the FMI 2.0 and FMI 3.0 binaries of a
-/// model are separate libraries from the same `Model` impl). Co-Simulation is implemented;
+/// model are separate libraries from the same `Model` impl). Co-Simulation (with FMU states) is implemented;
 /// Model Exchange and Scheduled Execution instantiation return NULL with a logged reason;
 /// every other unsupported function answers fmi3Error with a message naming the capability
 /// flag that says so; Get/Set of types the model has no variables of accept only an empty
@@ -17,8 +17,8 @@
 macro_rules! export_fmu3 {
     ($model:ty) => {
         // The FMI 2.0 layer's declaration checks (as in `fmi2::export_fmu!`), then FMI 3.0's.
-        const _: () = $crate::fmi2::check::assert_model::<$model>();
-        const _: () = $crate::decl3::assert_declaration(<$model as $crate::fmi2::model::Model>::DECL);
+        const _: () = $crate::fmi_core::check::assert_model::<$model>();
+        const _: () = $crate::decl3::assert_declaration(<$model as $crate::fmi_core::model::Model>::DECL);
 
         $crate::export_fmu3!(@impl $model, $crate::abi);
     };
@@ -159,13 +159,15 @@ macro_rules! export_fmu3 {
             fmi3Reset reset
         );
 
+        // Booleans cross as bytes (`ffi::Fmi3Value for u8`): a master's malformed C bool is
+        // read, never misinterpreted.
         $crate::export_fmu3!(@get_set $model,
-            fmi3GetFloat64 get_float64 *mut fmi3Float64,
-            fmi3SetFloat64 set_float64 *const fmi3Float64,
-            fmi3GetInt32 get_int32 *mut fmi3Int32,
-            fmi3SetInt32 set_int32 *const fmi3Int32,
-            fmi3GetBoolean get_boolean *mut fmi3Boolean,
-            fmi3SetBoolean set_boolean *const fmi3Boolean
+            fmi3GetFloat64 get_values *mut fmi3Float64 => fmi3Float64,
+            fmi3SetFloat64 set_values *const fmi3Float64 => fmi3Float64,
+            fmi3GetInt32 get_values *mut fmi3Int32 => fmi3Int32,
+            fmi3SetInt32 set_values *const fmi3Int32 => fmi3Int32,
+            fmi3GetBoolean get_values *mut fmi3Boolean => u8,
+            fmi3SetBoolean set_values *const fmi3Boolean => u8
         );
 
         $crate::export_fmu3!(@no_variables $model,
@@ -299,6 +301,15 @@ macro_rules! export_fmu3 {
             }
         }
 
+        $crate::export_fmu3!(@forward $model,
+            fmi3GetFMUState get_fmu_state (state: *mut fmi3FMUState);
+            fmi3SetFMUState set_fmu_state (state: fmi3FMUState);
+            fmi3FreeFMUState free_fmu_state (state: *mut fmi3FMUState);
+            fmi3SerializedFMUStateSize serialized_fmu_state_size (state: fmi3FMUState, size: *mut usize);
+            fmi3SerializeFMUState serialize_fmu_state (state: fmi3FMUState, bytes: *mut fmi3Byte, size: usize);
+            fmi3DeserializeFMUState deserialize_fmu_state (bytes: *const fmi3Byte, size: usize, state: *mut fmi3FMUState)
+        );
+
         $crate::export_fmu3!(@unsupported $model,
             fmi3EnterEventMode() => "hasEventMode=\"false\"";
             fmi3GetNumberOfVariableDependencies(_vr: fmi3ValueReference, _n: *mut usize)
@@ -308,18 +319,6 @@ macro_rules! export_fmu3 {
                 _independents: *mut fmi3ValueReference, _element_indices_of_independents: *mut usize,
                 _dependency_kinds: *mut fmi3DependencyKind, _n: usize,
             ) => "providesPerElementDependencies=\"false\"";
-            fmi3GetFMUState(_state: *mut fmi3FMUState)
-                => "canGetAndSetFMUState=\"false\" in this FMI 3.0 build";
-            fmi3SetFMUState(_state: fmi3FMUState)
-                => "canGetAndSetFMUState=\"false\" in this FMI 3.0 build";
-            fmi3FreeFMUState(_state: *mut fmi3FMUState)
-                => "canGetAndSetFMUState=\"false\" in this FMI 3.0 build";
-            fmi3SerializedFMUStateSize(_state: fmi3FMUState, _size: *mut usize)
-                => "canSerializeFMUState=\"false\" in this FMI 3.0 build";
-            fmi3SerializeFMUState(_state: fmi3FMUState, _bytes: *mut fmi3Byte, _size: usize)
-                => "canSerializeFMUState=\"false\" in this FMI 3.0 build";
-            fmi3DeserializeFMUState(_bytes: *const fmi3Byte, _size: usize, _state: *mut fmi3FMUState)
-                => "canSerializeFMUState=\"false\" in this FMI 3.0 build";
             fmi3GetDirectionalDerivative(
                 _unknowns: *const fmi3ValueReference, _n_unknowns: usize,
                 _knowns: *const fmi3ValueReference, _n_knowns: usize,
@@ -407,7 +406,20 @@ macro_rules! export_fmu3 {
         }
     )+};
 
-    (@get_set $model:ty, $($name:ident $fn:ident $ptr:ty),+) => {$(
+    (@forward $model:ty, $($name:ident $fn:ident ($($arg:ident : $ty:ty),* $(,)?));+ $(;)?) => {$(
+        /// FMI 3.0 §2.2.6.5 (FMU state).
+        ///
+        /// # Safety
+        /// Arguments as the FMI 3.0 standard defines them.
+        #[unsafe(no_mangle)]
+        #[allow(non_snake_case, unsafe_code)]
+        pub unsafe extern "C" fn $name(instance: fmi3Instance, $($arg: $ty),*) -> fmi3Status {
+            // SAFETY: the master upholds the FMI 3.0 contract this function forwards.
+            unsafe { $crate::ffi::$fn::<$model>(instance, $($arg),*) }
+        }
+    )+};
+
+    (@get_set $model:ty, $($name:ident $fn:ident $ptr:ty => $value:ty),+) => {$(
         /// FMI 3.0 §2.2.6.2.
         ///
         /// # Safety
@@ -421,8 +433,9 @@ macro_rules! export_fmu3 {
             values: $ptr,
             n_values: usize,
         ) -> fmi3Status {
-            // SAFETY: the master upholds the FMI 3.0 contract this function forwards.
-            unsafe { $crate::ffi::$fn::<$model>(instance, vr, nvr, values, n_values) }
+            // SAFETY: the master upholds the FMI 3.0 contract this function forwards; `$value`
+            // has the size and alignment of the C type (a C `bool` is one byte).
+            unsafe { $crate::ffi::$fn::<$model, $value>(instance, vr, nvr, values.cast(), n_values) }
         }
     )+};
 

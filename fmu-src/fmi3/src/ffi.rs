@@ -6,26 +6,20 @@
 //!
 //! An instance is a `Box<Shell<M>>` whose address is the `fmi3Instance`; no global state.
 
-use std::any::Any;
+use std::borrow::Cow;
 use std::cell::UnsafeCell;
 use std::ffi::{CStr, c_char};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
-use fmi2::instance::{Answer, Failure, Instance, StatusKind, Success};
-use fmi2::logging::{LogCategory, Status};
-use fmi2::model::Model;
+use fmi_core::boundary::{Busy, busy_message, check_array, guarded, panic_text};
+use fmi_core::instance::{Answer, Failure, Instance, Kind, Stepped, Success};
+use fmi_core::model::Model;
 
 use crate::abi::*;
 use crate::decl3::{TIME_NAME, TIME_VR, instantiation_token};
 use crate::logger::Logger;
 use crate::state::{Allowed, State};
-
-/// The FMI 3.0 state and the fmi2 core instance it drives.
-pub struct Inner<M: Model> {
-    pub state: State,
-    pub inst: Instance<M>,
-}
 
 /// What an `fmi3Instance` points to.
 #[repr(C)]
@@ -34,47 +28,22 @@ pub struct Shell<M: Model> {
     alive: AtomicU64,
     /// set for the duration of a call: a second thread on the same instance gets an error
     busy: AtomicBool,
+    /// the master's `logMessage`; also the core's [`fmi_core::log::LogSink`]
     log: Logger,
-    /// The core logs its life-cycle events to an FMI 2.0 logger; it has no callback here, so
-    /// they are dropped (phase 2: one logging sink shared by both skins).
-    core_log: fmi2::logging::Logger,
-    inner: UnsafeCell<Inner<M>>,
+    /// the core instance; its state is the FMI 3.0 state too ([`State::of`])
+    inner: UnsafeCell<Instance<M>>,
 }
 
-// SAFETY: `inner` is only accessed by the thread that holds `busy` (see `Busy`); the loggers'
-// mutable parts are atomic and their environment pointers are never dereferenced by the FMU.
+// SAFETY: `inner` is only accessed by the thread that holds `busy` (see `Busy`); the logger's
+// mutable part is atomic and its environment pointer is never dereferenced by the FMU.
 unsafe impl<M: Model> Sync for Shell<M> {}
-// SAFETY: all fields are owned data (`Instance<M>` is Send); see above for the pointers.
+// SAFETY: all fields are owned data (`Instance<M>` is Send); see above for the pointer.
 unsafe impl<M: Model> Send for Shell<M> {}
 
-/// A per-model constant stored in each live shell; differs from the FMI 2.0 layer's tag, so
-/// an `fmi2Component` of the same model is not taken for an FMI 3.0 instance.
+/// A per-model constant stored in each live shell; its seed differs from the FMI 2.0 layer's,
+/// so an `fmi2Component` of the same model is not taken for an FMI 3.0 instance.
 const fn tag<M: Model>() -> u64 {
-    let mut h: u64 = 0x6a09_e667_f3bc_c908;
-    let mut i = 0;
-    while i < M::GUID.len() {
-        h = (h ^ M::GUID[i] as u64).wrapping_mul(0x0000_0100_0000_01b3);
-        i += 1;
-    }
-    h | 1
-}
-
-/// Exclusive use of one instance for the duration of a call.
-struct Busy<'a>(&'a AtomicBool);
-
-impl Drop for Busy<'_> {
-    fn drop(&mut self) {
-        self.0.store(false, Ordering::Release);
-    }
-}
-
-impl<M: Model> Shell<M> {
-    fn enter(&self) -> Option<Busy<'_>> {
-        self.busy
-            .compare_exchange(false, true, Ordering::Acquire, Ordering::Relaxed)
-            .ok()
-            .map(|_| Busy(&self.busy))
-    }
+    fmi_core::boundary::tag::<M>(0x6a09_e667_f3bc_c908)
 }
 
 /// The shell behind `c`, if `c` is a live instance of this model.
@@ -93,105 +62,38 @@ unsafe fn shell<'a, M: Model>(c: fmi3Instance) -> Option<&'a Shell<M>> {
     (shell.alive.load(Ordering::Relaxed) == const { tag::<M>() }).then_some(shell)
 }
 
-fn panic_text(payload: &(dyn Any + Send)) -> &str {
-    if let Some(s) = payload.downcast_ref::<&str>() {
-        s
-    } else if let Some(s) = payload.downcast_ref::<String>() {
-        s
-    } else {
-        "(no message)"
-    }
-}
-
-/// Runs `body` on the instance of `shell` (from [`shell`]) with every check and mapping of
-/// this module.
+/// Runs `body` on the instance of `shell` (from [`shell`]) under the core's
+/// [`fmi_core::boundary::guarded`], after the FMI 3.0 state table allowed it.
 fn call<M: Model, R: Into<Success>>(
     shell: Option<&Shell<M>>,
     func: &'static str,
     allowed: Allowed,
-    body: impl FnOnce(&mut Inner<M>, &Shell<M>) -> Answer<R>,
+    body: impl FnOnce(&mut Instance<M>, &Shell<M>) -> Answer<R>,
 ) -> fmi3Status {
     let Some(shell) = shell else {
         // NULL or not ours: there is no logger to tell.
         return fmi3Error;
     };
-    let Some(_busy) = shell.enter() else {
-        shell.log.error(&format!(
-            "{func}: called while another call on this instance is running; an instance must not be used by two threads at once"
-        ));
+    let Some(_busy) = Busy::enter(&shell.busy) else {
+        shell.log.error(&busy_message(func));
         return fmi3Error;
     };
     // SAFETY: `_busy` is held until this function returns, so this is the only reference to
     // the instance (other calls fail `enter` above).
-    let inner = unsafe { &mut *shell.inner.get() };
-    let outcome = catch_unwind(AssertUnwindSafe(|| {
-        if !allowed.contains(inner.state) {
-            return Err(Failure::error(format!(
+    let inst = unsafe { &mut *shell.inner.get() };
+    let permitted = |inst: &Instance<M>| {
+        let state = State::of(inst.state());
+        if allowed.contains(state) {
+            Ok(())
+        } else {
+            Err(Failure::error(format!(
                 "Illegal call sequence: not allowed in state {} (allowed in: {})",
-                inner.state.name(),
+                state.name(),
                 allowed.names().join(", ")
-            )));
+            )))
         }
-        body(inner, shell).map(Into::into)
-    }));
-    match outcome {
-        Ok(Ok(Success::Ok)) => fmi3OK,
-        Ok(Ok(Success::Warning(why))) => {
-            shell
-                .log
-                .log_with(Status::Warning, LogCategory::StatusWarning, || {
-                    format!("{func}: {why}")
-                });
-            fmi3Warning
-        }
-        Ok(Err(failure)) if failure.status == Status::Discard => {
-            shell
-                .log
-                .log_with(Status::Discard, LogCategory::StatusDiscard, || {
-                    format!("{func}: {}", failure.message)
-                });
-            fmi3Discard
-        }
-        Ok(Err(failure)) => {
-            shell.log.error(&format!("{func}: {}", failure.message));
-            // Unless the call changed nothing and says so (the core's `keeps_state`).
-            if inner.state != State::Fatal && !failure.keeps_state {
-                inner.state = State::Error;
-            }
-            fmi3Error
-        }
-        Err(payload) => {
-            inner.state = State::Fatal;
-            shell.log.fatal(&format!(
-                "{func}: the model panicked ({}); this instance can only be freed",
-                panic_text(payload.as_ref())
-            ));
-            fmi3Fatal
-        }
-    }
-}
-
-/// Inlined, with the messages out of line: every Get/Set passes two arrays through here, and
-/// a call plus a `Result` through memory per array showed up in the per-step instruction count.
-#[inline]
-fn check_array<T>(p: *const T, n: usize, what: &str) -> Answer {
-    if p.is_null() || !p.is_aligned() || n > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
-        return Err(bad_array(p, n, what));
-    }
-    Ok(())
-}
-
-/// Why `check_array` refused `p` with length `n`.
-#[cold]
-#[inline(never)]
-fn bad_array<T>(p: *const T, n: usize, what: &str) -> Failure {
-    Failure::error(if p.is_null() {
-        format!("{what} is NULL, but its length is {n}")
-    } else if !p.is_aligned() {
-        format!("{what} is not aligned for its type")
-    } else {
-        format!("{what} has an impossible length {n}")
-    })
+    };
+    guarded(func, inst, &shell.log, permitted, |inst| body(inst, shell)).code()
 }
 
 /// `n` elements at `p`, or an error naming the argument.
@@ -274,15 +176,16 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
     // SAFETY: NULL or NUL-terminated strings valid during this call (contract).
     let (name, token) = unsafe { (c_str(instance_name), c_str(token)) };
     let log = Logger::new(log_message, env, M::DECL.log_categories, logging_on);
-    let core_log = fmi2::logging::Logger::new(
-        None,
-        name.map(CStr::to_owned).unwrap_or_default(),
-        M::DECL.log_categories,
-        false,
-    );
     let outcome = catch_unwind(AssertUnwindSafe(|| -> Result<Instance<M>, String> {
-        if name.is_none_or(|n| n.is_empty()) {
-            return Err("Missing instance name.".into());
+        match name {
+            None => return Err("Missing instance name: instanceName is NULL".into()),
+            Some(n) if n.to_string_lossy().trim().is_empty() => {
+                return Err(format!(
+                    "Missing instance name: instanceName is empty or only whitespace ({:?}); the standard requires a non-empty name",
+                    n.to_string_lossy()
+                ));
+            }
+            Some(_) => {}
         }
         let expected = instantiation_token::<M>();
         match token {
@@ -311,20 +214,15 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
         }
         // The resource path (a directory path in FMI 3.0, not a URI) is not needed: none of
         // the models reads resources.
-        Instance::new(None, &core_log)
+        Instance::new(None, &log)
     }));
     match outcome {
         Ok(Ok(inst)) => {
-            log.event(|| "fmi3InstantiateCoSimulation: instantiated".to_string());
             let shell = Box::new(Shell {
                 alive: AtomicU64::new(tag::<M>()),
                 busy: AtomicBool::new(false),
                 log,
-                core_log,
-                inner: UnsafeCell::new(Inner {
-                    state: State::Instantiated,
-                    inst,
-                }),
+                inner: UnsafeCell::new(inst),
             });
             Box::into_raw(shell).cast()
         }
@@ -365,7 +263,7 @@ pub unsafe fn free_instance<M: Model>(c: fmi3Instance) {
     let Some(shell) = (unsafe { shell::<M>(c) }) else {
         return;
     };
-    match shell.enter() {
+    match Busy::enter(&shell.busy) {
         // Not released: the memory goes away below.
         Some(busy) => std::mem::forget(busy),
         None => {
@@ -396,7 +294,8 @@ pub unsafe fn set_debug_logging<M: Model>(
 ) -> fmi3Status {
     // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
     let shell = unsafe { shell::<M>(c) };
-    call(
+    let mut warned = false;
+    let status = call(
         shell,
         "fmi3SetDebugLogging",
         Allowed::SET_DEBUG_LOGGING,
@@ -407,19 +306,27 @@ pub unsafe fn set_debug_logging<M: Model>(
             }
             // SAFETY: `n` pointers at `categories` per the contract.
             let names = unsafe { slice_in(categories, n, "categories[]") }?;
-            if names.iter().any(|p| p.is_null()) {
-                return Err(Failure::error("categories[] contains NULL"));
+            if let Some(i) = names.iter().position(|p| p.is_null()) {
+                return Err(Failure::error(format!("categories[{i}] is NULL")));
             }
             // SAFETY: each entry is a non-NULL NUL-terminated string (checked/contract).
             let names = names
                 .iter()
                 .map(|p| unsafe { CStr::from_ptr(*p) }.to_bytes());
-            shell
-                .log
-                .set_categories(logging_on, names)
-                .map_err(Failure::error)
+            if let Some(warning) = shell.log.set_categories(logging_on, names) {
+                shell
+                    .log
+                    .warning_unfiltered(&format!("fmi3SetDebugLogging: {warning}"));
+                warned = true;
+            }
+            Ok(())
         },
-    )
+    );
+    if warned && status == fmi3OK {
+        fmi3Warning
+    } else {
+        status
+    }
 }
 
 /// FMI 3.0 merges FMI 2.0's SetupExperiment into this call.
@@ -441,11 +348,9 @@ pub unsafe fn enter_initialization_mode<M: Model>(
         shell,
         "fmi3EnterInitializationMode",
         Allowed::ENTER_INITIALIZATION_MODE,
-        |inner, _| {
-            inner.inst.setup_experiment(start_time, stop)?;
-            inner.inst.enter_initialization_mode()?;
-            inner.state = State::InitializationMode;
-            Ok(())
+        |inst, _| {
+            inst.setup_experiment(start_time, stop)?;
+            inst.enter_initialization_mode()
         },
     )
 }
@@ -459,11 +364,9 @@ pub unsafe fn exit_initialization_mode<M: Model>(c: fmi3Instance) -> fmi3Status 
         shell,
         "fmi3ExitInitializationMode",
         Allowed::EXIT_INITIALIZATION_MODE,
-        |inner, shell| {
-            inner.inst.exit_initialization_mode(&shell.core_log)?;
-            // No Event Mode: straight into Step Mode.
-            inner.state = State::StepMode;
-            Ok(())
+        |inst, shell| {
+            // No Event Mode: straight into Step Mode (the core's stepComplete).
+            inst.exit_initialization_mode(&shell.log)
         },
     )
 }
@@ -473,16 +376,9 @@ pub unsafe fn exit_initialization_mode<M: Model>(c: fmi3Instance) -> fmi3Status 
 pub unsafe fn terminate<M: Model>(c: fmi3Instance) -> fmi3Status {
     // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
     let shell = unsafe { shell::<M>(c) };
-    call(
-        shell,
-        "fmi3Terminate",
-        Allowed::TERMINATE,
-        |inner, shell| {
-            inner.inst.terminate(&shell.core_log)?;
-            inner.state = State::Terminated;
-            Ok(())
-        },
-    )
+    call(shell, "fmi3Terminate", Allowed::TERMINATE, |inst, shell| {
+        inst.terminate(&shell.log)
+    })
 }
 
 /// # Safety
@@ -490,28 +386,88 @@ pub unsafe fn terminate<M: Model>(c: fmi3Instance) -> fmi3Status {
 pub unsafe fn reset<M: Model>(c: fmi3Instance) -> fmi3Status {
     // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
     let shell = unsafe { shell::<M>(c) };
-    call(shell, "fmi3Reset", Allowed::RESET, |inner, shell| {
-        inner.inst.reset(&shell.core_log)?;
-        inner.state = State::Instantiated;
-        Ok(())
+    call(shell, "fmi3Reset", Allowed::RESET, |inst, shell| {
+        inst.reset(&shell.log)
     })
 }
 
 // ---------------------------------------------------------------------------------------
 // Variables
 
+/// An FMI 3.0 C value type the FMUs have variables of, and the core kind it maps onto
+/// (Float64 → Real, Int32 → Integer, Boolean → Boolean). Booleans cross the boundary as
+/// bytes: the master's `bool` array is read as `u8` (any non-zero byte is true), so a
+/// malformed C `bool` is never undefined behaviour, and 0/1 bytes are written back.
+pub trait Fmi3Value: Copy + Default {
+    type Core: Kind<C: Default>;
+    const GET: &'static str;
+    const SET: &'static str;
+    fn to_core(values: &[Self]) -> Cow<'_, [<Self::Core as Kind>::C]>;
+    fn from_core(c: <Self::Core as Kind>::C) -> Self;
+    /// The value of the independent variable `time` (s), when it is of this type.
+    fn time(t: f64) -> Option<Self>;
+}
+
+impl Fmi3Value for f64 {
+    type Core = f64;
+    const GET: &'static str = "fmi3GetFloat64";
+    const SET: &'static str = "fmi3SetFloat64";
+    fn to_core(values: &[f64]) -> Cow<'_, [f64]> {
+        Cow::Borrowed(values)
+    }
+    fn from_core(c: f64) -> f64 {
+        c
+    }
+    fn time(t: f64) -> Option<f64> {
+        Some(t)
+    }
+}
+
+impl Fmi3Value for i32 {
+    type Core = i32;
+    const GET: &'static str = "fmi3GetInt32";
+    const SET: &'static str = "fmi3SetInt32";
+    fn to_core(values: &[i32]) -> Cow<'_, [i32]> {
+        Cow::Borrowed(values)
+    }
+    fn from_core(c: i32) -> i32 {
+        c
+    }
+    fn time(_: f64) -> Option<i32> {
+        None
+    }
+}
+
+impl Fmi3Value for u8 {
+    /// the core speaks FMI 2.0's int booleans
+    type Core = bool;
+    const GET: &'static str = "fmi3GetBoolean";
+    const SET: &'static str = "fmi3SetBoolean";
+    fn to_core(values: &[u8]) -> Cow<'_, [i32]> {
+        Cow::Owned(values.iter().map(|b| i32::from(*b != 0)).collect())
+    }
+    fn from_core(c: i32) -> u8 {
+        u8::from(c != 0)
+    }
+    fn time(_: f64) -> Option<u8> {
+        None
+    }
+}
+
+/// `fmi3Get{Float64,Int32,Boolean}`; `time` reads the current communication point.
+///
 /// # Safety
 /// `c` as for every function here; `vr` has `nvr` elements, `value` `n_values` (or NULL).
-pub unsafe fn get_float64<M: Model>(
+pub unsafe fn get_values<M: Model, T: Fmi3Value>(
     c: fmi3Instance,
     vr: *const fmi3ValueReference,
     nvr: usize,
-    value: *mut fmi3Float64,
+    value: *mut T,
     n_values: usize,
 ) -> fmi3Status {
     // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
     let shell = unsafe { shell::<M>(c) };
-    call(shell, "fmi3GetFloat64", Allowed::GET, |inner, _| {
+    call(shell, T::GET, Allowed::GET, |inst, _| {
         check_n_values(n_values, nvr)?;
         // SAFETY: arrays of `nvr` elements per the contract.
         let (vrs, out) = unsafe {
@@ -520,19 +476,44 @@ pub unsafe fn get_float64<M: Model>(
                 slice_out(value, nvr, "values[]")?,
             )
         };
-        if !vrs.contains(&TIME_VR) {
-            return inner.inst.get::<f64>(vrs, out);
-        }
         for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
-            if *vr == TIME_VR {
-                *slot = inner.inst.time();
-            } else {
-                inner
-                    .inst
-                    .get::<f64>(std::slice::from_ref(vr), std::slice::from_mut(slot))?;
-            }
+            *slot = match T::time(inst.time()) {
+                Some(t) if *vr == TIME_VR => t,
+                _ => {
+                    let mut core = [<T::Core as Kind>::C::default()];
+                    inst.get::<T::Core>(std::slice::from_ref(vr), &mut core)?;
+                    T::from_core(core[0])
+                }
+            };
         }
         Ok(())
+    })
+}
+
+/// `fmi3Set{Float64,Int32,Boolean}`: all-or-nothing, by the core's rules; `time` is refused.
+///
+/// # Safety
+/// `c` as for every function here; `vr` has `nvr` elements, `value` `n_values` (or NULL).
+pub unsafe fn set_values<M: Model, T: Fmi3Value>(
+    c: fmi3Instance,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+    value: *const T,
+    n_values: usize,
+) -> fmi3Status {
+    // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
+    let shell = unsafe { shell::<M>(c) };
+    call(shell, T::SET, Allowed::SET, |inst, shell| {
+        check_n_values(n_values, nvr)?;
+        // SAFETY: arrays of `nvr` elements per the contract.
+        let (vrs, values) = unsafe {
+            (
+                slice_in(vr, nvr, "valueReferences[]")?,
+                slice_in(value, nvr, "values[]")?,
+            )
+        };
+        inst.set::<T::Core>(vrs, &T::to_core(values), &shell.log)
+            .map_err(|f| time_not_settable(vrs, f))
     })
 }
 
@@ -545,146 +526,6 @@ fn time_not_settable(vrs: &[u32], failure: Failure) -> Failure {
     } else {
         failure
     }
-}
-
-/// # Safety
-/// `c` as for every function here; `vr` has `nvr` elements, `value` `n_values` (or NULL).
-pub unsafe fn set_float64<M: Model>(
-    c: fmi3Instance,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-    value: *const fmi3Float64,
-    n_values: usize,
-) -> fmi3Status {
-    // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
-    let shell = unsafe { shell::<M>(c) };
-    call(shell, "fmi3SetFloat64", Allowed::SET, |inner, shell| {
-        check_n_values(n_values, nvr)?;
-        // SAFETY: arrays of `nvr` elements per the contract.
-        let (vrs, values) = unsafe {
-            (
-                slice_in(vr, nvr, "valueReferences[]")?,
-                slice_in(value, nvr, "values[]")?,
-            )
-        };
-        inner
-            .inst
-            .set::<f64>(vrs, values, &shell.core_log)
-            .map_err(|f| time_not_settable(vrs, f))
-    })
-}
-
-/// # Safety
-/// `c` as for every function here; `vr` has `nvr` elements, `value` `n_values` (or NULL).
-pub unsafe fn get_int32<M: Model>(
-    c: fmi3Instance,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-    value: *mut fmi3Int32,
-    n_values: usize,
-) -> fmi3Status {
-    // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
-    let shell = unsafe { shell::<M>(c) };
-    call(shell, "fmi3GetInt32", Allowed::GET, |inner, _| {
-        check_n_values(n_values, nvr)?;
-        // SAFETY: arrays of `nvr` elements per the contract.
-        let (vrs, out) = unsafe {
-            (
-                slice_in(vr, nvr, "valueReferences[]")?,
-                slice_out(value, nvr, "values[]")?,
-            )
-        };
-        inner.inst.get::<i32>(vrs, out)
-    })
-}
-
-/// # Safety
-/// `c` as for every function here; `vr` has `nvr` elements, `value` `n_values` (or NULL).
-pub unsafe fn set_int32<M: Model>(
-    c: fmi3Instance,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-    value: *const fmi3Int32,
-    n_values: usize,
-) -> fmi3Status {
-    // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
-    let shell = unsafe { shell::<M>(c) };
-    call(shell, "fmi3SetInt32", Allowed::SET, |inner, shell| {
-        check_n_values(n_values, nvr)?;
-        // SAFETY: arrays of `nvr` elements per the contract.
-        let (vrs, values) = unsafe {
-            (
-                slice_in(vr, nvr, "valueReferences[]")?,
-                slice_in(value, nvr, "values[]")?,
-            )
-        };
-        inner
-            .inst
-            .set::<i32>(vrs, values, &shell.core_log)
-            .map_err(|f| time_not_settable(vrs, f))
-    })
-}
-
-/// `fmi3Boolean` values are written as bytes 0/1 (the C `bool` representation).
-///
-/// # Safety
-/// `c` as for every function here; `vr` has `nvr` elements, `value` `n_values` (or NULL).
-pub unsafe fn get_boolean<M: Model>(
-    c: fmi3Instance,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-    value: *mut fmi3Boolean,
-    n_values: usize,
-) -> fmi3Status {
-    // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
-    let shell = unsafe { shell::<M>(c) };
-    call(shell, "fmi3GetBoolean", Allowed::GET, |inner, _| {
-        check_n_values(n_values, nvr)?;
-        // SAFETY: arrays of `nvr` elements per the contract; a `bool` is one byte.
-        let (vrs, out) = unsafe {
-            (
-                slice_in(vr, nvr, "valueReferences[]")?,
-                slice_out(value.cast::<u8>(), nvr, "values[]")?,
-            )
-        };
-        // The core speaks FMI 2.0's int booleans.
-        let mut ints = vec![0; nvr];
-        inner.inst.get::<bool>(vrs, &mut ints)?;
-        for (o, i) in out.iter_mut().zip(ints) {
-            *o = u8::from(i != 0);
-        }
-        Ok(())
-    })
-}
-
-/// Any non-zero byte is true: a master's malformed `bool` is read, never misinterpreted.
-///
-/// # Safety
-/// `c` as for every function here; `vr` has `nvr` elements, `value` `n_values` (or NULL).
-pub unsafe fn set_boolean<M: Model>(
-    c: fmi3Instance,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-    value: *const fmi3Boolean,
-    n_values: usize,
-) -> fmi3Status {
-    // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
-    let shell = unsafe { shell::<M>(c) };
-    call(shell, "fmi3SetBoolean", Allowed::SET, |inner, shell| {
-        check_n_values(n_values, nvr)?;
-        // SAFETY: arrays of `nvr` elements per the contract; read as bytes.
-        let (vrs, bytes) = unsafe {
-            (
-                slice_in(vr, nvr, "valueReferences[]")?,
-                slice_in(value.cast::<u8>(), nvr, "values[]")?,
-            )
-        };
-        let ints: Vec<i32> = bytes.iter().map(|b| i32::from(*b != 0)).collect();
-        inner
-            .inst
-            .set::<bool>(vrs, &ints, &shell.core_log)
-            .map_err(|f| time_not_settable(vrs, f))
-    })
 }
 
 /// Get/Set of a type the FMU has no variables of (Float32, Int8…UInt64, String, Binary,
@@ -722,9 +563,13 @@ pub unsafe fn no_variables<M: Model>(
 // ---------------------------------------------------------------------------------------
 // Stepping
 
-/// `fmi3DoStep`: never returns early, never asks for event handling; `lastSuccessfulTime` is
-/// the end of the step, the time the model reached if it answered Discard, or the start if
-/// the step failed; `terminateSimulation` is true when the model asked to end there.
+/// `fmi3DoStep`: never returns early, never asks for event handling. FMI 3.0 has no
+/// stepFailed state, so a step the model cut short (fmi3Discard) leaves the instance in Step
+/// Mode at the time it reached, which is `lastSuccessfulTime` and where the next step must
+/// start (or the master restores an FMU state). A model that asks to end the simulation
+/// gives fmi3Discard with `terminateSimulation = true`; fmi3DoStep then refuses to go on
+/// (the master must call fmi3Terminate). The rule is in docs/architecture.md, "Step
+/// outcomes".
 ///
 /// # Safety
 /// `c` as for every function here; the four out-arguments are NULL or writable.
@@ -741,7 +586,7 @@ pub unsafe fn do_step<M: Model>(
 ) -> fmi3Status {
     // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
     let shell = unsafe { shell::<M>(c) };
-    call(shell, "fmi3DoStep", Allowed::DO_STEP, |inner, _| {
+    call(shell, "fmi3DoStep", Allowed::DO_STEP, |inst, _| {
         for (p, what) in [
             (event_handling_needed, "eventHandlingNeeded"),
             (terminate_simulation, "terminateSimulation"),
@@ -754,22 +599,188 @@ pub unsafe fn do_step<M: Model>(
         if last_successful_time.is_null() {
             return Err(Failure::error("lastSuccessfulTime is NULL"));
         }
-        // A Discard (the model stopped short) leaves the core at the time it reached, which
-        // becomes lastSuccessfulTime; terminateSimulation is the core's fmi2Terminated.
-        // (Phase 2: the FMI 3.0 state after a Discard, see docs/architecture.md.)
-        let result = inner.inst.do_step(tc, h);
-        let terminate =
-            result.is_err() && inner.inst.boolean_status(StatusKind::Terminated) == Ok(true);
+        // After a terminate request the out-arguments still say where the FMU is and that
+        // it wants to end.
+        let stepped = if inst.terminate_requested() {
+            Err(Failure::error(format!(
+                "the model asked to end the simulation at t = {} (terminateSimulation was true); call fmi3Terminate (or restore an FMU state)",
+                inst.time()
+            )))
+        } else {
+            inst.step(tc, h)
+        };
+        let result = match stepped {
+            Ok(Stepped::Done(success)) => Ok(success),
+            Ok(Stepped::Cut(cut)) => {
+                let next = if cut.terminate {
+                    "the model asks to end the simulation there (terminateSimulation = true)"
+                        .to_string()
+                } else {
+                    inst.continue_after_discard();
+                    format!(
+                        "the instance stays in Step Mode at t = {}: go on from there with a smaller step, or restore an FMU state",
+                        cut.reached
+                    )
+                };
+                Err(Failure::discard(format!("{}; {next}", cut.describe())))
+            }
+            Err(failure) => Err(failure),
+        };
         // SAFETY: non-NULL (checked above) and writable per the contract; a bool written
         // as `false` is the C `bool` 0.
         unsafe {
             event_handling_needed.write(false);
-            terminate_simulation.write(terminate);
+            terminate_simulation.write(inst.terminate_requested());
             early_return.write(false);
-            last_successful_time.write(inner.inst.time());
+            last_successful_time.write(inst.time());
         }
         result
     })
+}
+
+// ---------------------------------------------------------------------------------------
+// FMU states: the core's generation-counted handles and checksummed snapshots. A snapshot
+// holds the core's life-cycle state, which is the FMI 3.0 state too, so a restore restores
+// both.
+
+/// Writes an out-argument.
+///
+/// # Safety
+/// `p` is NULL or points to a writable `T` (the master's out-argument).
+unsafe fn write_out<T>(p: *mut T, value: T, what: &str) -> Answer {
+    if p.is_null() {
+        return Err(Failure::error(format!("{what} is NULL")));
+    }
+    // SAFETY: non-NULL and writable per this function's contract.
+    unsafe { p.write(value) };
+    Ok(())
+}
+
+/// `fmi3GetFMUState`: a new state, or `*state` overwritten when it is one of ours.
+///
+/// # Safety
+/// `c` as for every function here; `state` is NULL or points to an `fmi3FMUState`.
+pub unsafe fn get_fmu_state<M: Model>(c: fmi3Instance, state: *mut fmi3FMUState) -> fmi3Status {
+    // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
+    let shell = unsafe { shell::<M>(c) };
+    call(shell, "fmi3GetFMUState", Allowed::FMU_STATE, |inst, _| {
+        if state.is_null() {
+            return Err(Failure::error("FMUState is NULL"));
+        }
+        // SAFETY: non-NULL and readable per the contract.
+        let existing = unsafe { state.read() };
+        let handle = inst.get_fmu_state(existing)?;
+        // SAFETY: non-NULL and writable per the contract.
+        unsafe { write_out(state, handle, "FMUState") }
+    })
+}
+
+/// # Safety
+/// `c` as for every function here; `state` is only decoded as a number, never dereferenced.
+pub unsafe fn set_fmu_state<M: Model>(c: fmi3Instance, state: fmi3FMUState) -> fmi3Status {
+    // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
+    let shell = unsafe { shell::<M>(c) };
+    call(
+        shell,
+        "fmi3SetFMUState",
+        Allowed::FMU_STATE,
+        |inst, shell| inst.set_fmu_state(state, &shell.log),
+    )
+}
+
+/// `fmi3FreeFMUState`: `*state == NULL` is a no-op; the handle is set to NULL.
+///
+/// # Safety
+/// `c` as for every function here; `state` is NULL or points to an `fmi3FMUState`.
+pub unsafe fn free_fmu_state<M: Model>(c: fmi3Instance, state: *mut fmi3FMUState) -> fmi3Status {
+    // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
+    let shell = unsafe { shell::<M>(c) };
+    call(shell, "fmi3FreeFMUState", Allowed::FMU_STATE, |inst, _| {
+        if state.is_null() {
+            return Err(Failure::error("FMUState is NULL"));
+        }
+        // SAFETY: non-NULL and readable per the contract.
+        inst.free_fmu_state(unsafe { state.read() })?;
+        // SAFETY: non-NULL and writable per the contract.
+        unsafe { write_out(state, std::ptr::null_mut(), "FMUState") }
+    })
+}
+
+/// # Safety
+/// `c` as for every function here; `size` is NULL or points to a writable `size_t`.
+pub unsafe fn serialized_fmu_state_size<M: Model>(
+    c: fmi3Instance,
+    state: fmi3FMUState,
+    size: *mut usize,
+) -> fmi3Status {
+    // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
+    let shell = unsafe { shell::<M>(c) };
+    call(
+        shell,
+        "fmi3SerializedFMUStateSize",
+        Allowed::FMU_STATE,
+        |inst, _| {
+            let n = inst.serialized_fmu_state(state)?.len();
+            // SAFETY: NULL-checked by `write_out`, writable per the contract.
+            unsafe { write_out(size, n, "size") }
+        },
+    )
+}
+
+/// # Safety
+/// `c` as for every function here; `bytes` is NULL or points to `size` writable bytes.
+pub unsafe fn serialize_fmu_state<M: Model>(
+    c: fmi3Instance,
+    state: fmi3FMUState,
+    bytes: *mut fmi3Byte,
+    size: usize,
+) -> fmi3Status {
+    // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
+    let shell = unsafe { shell::<M>(c) };
+    call(
+        shell,
+        "fmi3SerializeFMUState",
+        Allowed::FMU_STATE,
+        |inst, _| {
+            let data =
+                inst.serialized_fmu_state_of_size(state, size, "fmi3SerializedFMUStateSize")?;
+            // SAFETY: `size` writable bytes per the contract.
+            let out = unsafe { slice_out(bytes, size, "serializedState[]") }?;
+            out.copy_from_slice(data);
+            Ok(())
+        },
+    )
+}
+
+/// `fmi3DeserializeFMUState`: always a new state ("constructs a copy"); what `*state` held
+/// on entry is not read.
+///
+/// # Safety
+/// `c` as for every function here; `bytes` is NULL or points to `size` readable bytes;
+/// `state` is NULL or points to a writable `fmi3FMUState`.
+pub unsafe fn deserialize_fmu_state<M: Model>(
+    c: fmi3Instance,
+    bytes: *const fmi3Byte,
+    size: usize,
+    state: *mut fmi3FMUState,
+) -> fmi3Status {
+    // SAFETY: `c` is NULL or a live instance of this model (this function's contract).
+    let shell = unsafe { shell::<M>(c) };
+    call(
+        shell,
+        "fmi3DeserializeFMUState",
+        Allowed::FMU_STATE,
+        |inst, _| {
+            if state.is_null() {
+                return Err(Failure::error("FMUState is NULL"));
+            }
+            // SAFETY: `size` readable bytes per the contract.
+            let data = unsafe { slice_in(bytes, size, "serializedState[]") }?;
+            let handle = inst.deserialize_fmu_state(data)?;
+            // SAFETY: non-NULL and writable per the contract.
+            unsafe { write_out(state, handle, "FMUState") }
+        },
+    )
 }
 
 // ---------------------------------------------------------------------------------------
@@ -799,7 +810,7 @@ pub unsafe fn unsupported<M: Model>(
 pub unsafe fn state_of<M: Model>(c: fmi3Instance) -> Option<State> {
     // SAFETY: this function has the same contract as the callee.
     let shell = unsafe { shell::<M>(c) }?;
-    let _busy = shell.enter()?;
+    let _busy = Busy::enter(&shell.busy)?;
     // SAFETY: exclusive while `_busy` is held.
-    Some(unsafe { &*shell.inner.get() }.state)
+    Some(State::of(unsafe { &*shell.inner.get() }.state()))
 }

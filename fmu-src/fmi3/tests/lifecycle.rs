@@ -6,161 +6,19 @@
 
 #[path = "../../fmi2/tests/common/mod.rs"]
 mod common;
+mod common3;
 
-use std::ffi::{CStr, CString, c_char, c_void};
+use std::ffi::{CStr, c_char, c_void};
 use std::ptr::{null, null_mut};
 use std::sync::Mutex;
 
 use common::{VR_FAULT, VR_HOLD, VR_K, VR_STEPS, VR_TAU, VR_U, VR_Y};
+use common3::{Fmu, Log, record, token};
 use fmi3::abi::*;
 use fmi3::decl3::TIME_VR;
 
 fmi2::export_fmu!(common::Lag);
 fmi3::export_fmu3!(common::Lag);
-
-#[derive(Clone, Debug)]
-struct Entry {
-    status: fmi3Status,
-    category: String,
-    message: String,
-}
-
-#[derive(Default)]
-struct Log(Mutex<Vec<Entry>>);
-
-impl Log {
-    fn take(&self) -> Vec<Entry> {
-        std::mem::take(&mut *self.0.lock().unwrap())
-    }
-    #[track_caller]
-    fn expect(&self, status: fmi3Status, needles: &[&str]) {
-        let entries = self.take();
-        assert!(
-            entries
-                .iter()
-                .any(|e| e.status == status && needles.iter().all(|n| e.message.contains(n))),
-            "no status-{status} message containing {needles:?} in {entries:#?}"
-        );
-    }
-}
-
-unsafe extern "C" fn record(
-    env: fmi3InstanceEnvironment,
-    status: fmi3Status,
-    category: fmi3String,
-    message: fmi3String,
-) {
-    // SAFETY: the skin passes NUL-terminated strings and, as env, the `&Log` we gave it.
-    unsafe {
-        assert!(!category.is_null() && !message.is_null());
-        let log = &*(env as *const Log);
-        log.0.lock().unwrap().push(Entry {
-            status,
-            category: CStr::from_ptr(category).to_string_lossy().into_owned(),
-            message: CStr::from_ptr(message).to_string_lossy().into_owned(),
-        });
-    }
-}
-
-fn token() -> CString {
-    CString::new(fmi2::decl::guid_str(&common::GUID)).unwrap()
-}
-
-/// One FMI 3.0 instance; freed on drop.
-struct Fmu {
-    c: fmi3Instance,
-    log: Box<Log>,
-}
-
-impl Fmu {
-    fn try_new(token: &CStr, event_mode_used: bool) -> (fmi3Instance, Box<Log>) {
-        let log = Box::new(Log::default());
-        let name = CString::new("lag3").unwrap();
-        // SAFETY: valid strings; the log outlives the instance.
-        let c = unsafe {
-            fmi3InstantiateCoSimulation(
-                name.as_ptr(),
-                token.as_ptr(),
-                null(),
-                false,
-                false,
-                event_mode_used,
-                false,
-                null(),
-                0,
-                &*log as *const Log as *mut c_void,
-                Some(record),
-                None,
-            )
-        };
-        (c, log)
-    }
-    fn new() -> Fmu {
-        let (c, log) = Fmu::try_new(&token(), false);
-        assert!(!c.is_null(), "{:?}", log.take());
-        Fmu { c, log }
-    }
-    fn enter_init(&self, start: f64, stop: Option<f64>) -> fmi3Status {
-        // SAFETY: live instance.
-        unsafe {
-            fmi3EnterInitializationMode(
-                self.c,
-                false,
-                0.0,
-                start,
-                stop.is_some(),
-                stop.unwrap_or(0.0),
-            )
-        }
-    }
-    #[track_caller]
-    fn init(&self, start: f64, stop: Option<f64>) {
-        assert_eq!(self.enter_init(start, stop), fmi3OK);
-        // SAFETY: live instance.
-        assert_eq!(
-            unsafe { fmi3ExitInitializationMode(self.c) },
-            fmi3OK,
-            "{:?}",
-            self.log.take()
-        );
-    }
-    fn set_f64(&self, vrs: &[u32], vs: &[f64]) -> fmi3Status {
-        // SAFETY: live instance, arrays of the given lengths.
-        unsafe { fmi3SetFloat64(self.c, vrs.as_ptr(), vrs.len(), vs.as_ptr(), vs.len()) }
-    }
-    fn get_f64(&self, vrs: &[u32]) -> (fmi3Status, Vec<f64>) {
-        let mut out = vec![f64::NAN; vrs.len()];
-        // SAFETY: live instance, arrays of the given lengths.
-        let s =
-            unsafe { fmi3GetFloat64(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len()) };
-        (s, out)
-    }
-    #[track_caller]
-    fn real(&self, vr: u32) -> f64 {
-        let (s, v) = self.get_f64(&[vr]);
-        assert_eq!(s, fmi3OK, "{:?}", self.log.take());
-        v[0]
-    }
-    /// DoStep returning (status, eventHandlingNeeded, terminateSimulation, earlyReturn,
-    /// lastSuccessfulTime), the flags pre-set to true so that "written false" is visible.
-    fn step(&self, t: f64, h: f64) -> (fmi3Status, bool, bool, bool, f64) {
-        let (mut e, mut term, mut early, mut last) = (true, true, true, f64::NAN);
-        // SAFETY: live instance, valid out pointers.
-        let s = unsafe { fmi3DoStep(self.c, t, h, true, &mut e, &mut term, &mut early, &mut last) };
-        (s, e, term, early, last)
-    }
-    fn state(&self) -> Option<fmi3::state::State> {
-        // SAFETY: live instance.
-        unsafe { fmi3::ffi::state_of::<common::Lag>(self.c) }
-    }
-}
-
-impl Drop for Fmu {
-    fn drop(&mut self) {
-        // SAFETY: live instance, not used afterwards.
-        unsafe { fmi3FreeInstance(self.c) }
-    }
-}
 
 use fmi3::state::State;
 
@@ -474,9 +332,9 @@ fn unsupported_functions_answer_error_with_the_capability() {
             "hasEventMode",
         ),
         (
-            "fmi3GetFMUState",
-            |c| unsafe { fmi3GetFMUState(c, null_mut()) },
-            "canGetAndSetFMUState",
+            "fmi3EnterConfigurationMode",
+            |c| unsafe { fmi3EnterConfigurationMode(c) },
+            "structural parameters",
         ),
         (
             "fmi3SetTime",
@@ -523,30 +381,92 @@ fn types_without_variables_accept_only_empty_lists() {
         .expect(fmi3Error, &["fmi3GetString", "no String variables"]);
 }
 
+fn set_debug_logging(fmu: &Fmu, on: bool, names: &[&CStr]) -> fmi3Status {
+    let ptrs: Vec<*const c_char> = names.iter().map(|n| n.as_ptr()).collect();
+    // SAFETY: live instance, `ptrs.len()` valid category strings.
+    unsafe { fmi3SetDebugLogging(fmu.c, on, ptrs.len(), ptrs.as_ptr()) }
+}
+
 #[test]
-fn logging_respects_categories_and_the_debug_switch() {
+fn set_debug_logging_follows_the_fmi2_per_category_rules() {
+    // loggingOn = false: only the error categories are on
     let fmu = Fmu::new();
-    let cat = c"logStatusDiscard";
-    let cats = [cat.as_ptr()];
-    // SAFETY: one valid category string.
+    // SAFETY: live instance.
+    assert_eq!(unsafe { fmi3Terminate(fmu.c) }, fmi3Error);
+    fmu.log
+        .expect(fmi3Error, &["fmi3Terminate", "Illegal call sequence"]);
+    // SAFETY: live instance.
+    assert_eq!(unsafe { fmi3Reset(fmu.c) }, fmi3OK);
+    // one category per call: the earlier ones stay on
+    assert_eq!(set_debug_logging(&fmu, true, &[c"logEvents"]), fmi3OK);
     assert_eq!(
-        unsafe { fmi3SetDebugLogging(fmu.c, true, 1, cats.as_ptr()) },
+        set_debug_logging(&fmu, true, &[c"logStatusWarning"]),
         fmi3OK
     );
-    let bad = [c"noSuchCategory".as_ptr()];
-    // SAFETY: as above.
-    assert_eq!(
-        unsafe { fmi3SetDebugLogging(fmu.c, true, 1, bad.as_ptr()) },
-        fmi3Error
-    );
+    fmu.init(0.0, None);
     let entries = fmu.log.take();
     assert!(
-        entries.iter().any(|e| e
-            .message
-            .contains("unknown log category \"noSuchCategory\"")
-            && e.category == "logStatusError"),
-        "{entries:#?}"
+        entries
+            .iter()
+            .any(|e| e.category == "logEvents" && e.message == "initialized at t = 0"),
+        "logEvents was switched off by enabling another category: {entries:#?}"
     );
+    // an unknown name is a warning naming it; the known names of the call take effect
+    assert_eq!(
+        set_debug_logging(&fmu, false, &[c"noSuchCategory", c"logStatusError"]),
+        fmi3Warning
+    );
+    fmu.log.expect(
+        fmi3Warning,
+        &[
+            "fmi3SetDebugLogging",
+            "unknown log category \"noSuchCategory\" ignored",
+        ],
+    );
+    // logStatusError is off now: an error is answered but not logged ...
+    assert_eq!(fmu.step(5.0, 0.1).0, fmi3Error);
+    assert!(fmu.log.take().is_empty());
+    // ... until it is switched on again (logAll stands for every category)
+    // SAFETY: live instance.
+    assert_eq!(unsafe { fmi3Reset(fmu.c) }, fmi3OK);
+    assert_eq!(set_debug_logging(&fmu, true, &[c"logAll"]), fmi3OK);
+    assert_eq!(fmu.step(0.0, 0.1).0, fmi3Error);
+    fmu.log
+        .expect(fmi3Error, &["fmi3DoStep", "Illegal call sequence"]);
+    // a NULL entry is an error naming it
+    let ptrs = [c"logEvents".as_ptr(), null()];
+    // SAFETY: live instance; two entries, the second NULL (what is under test).
+    assert_eq!(
+        unsafe { fmi3SetDebugLogging(fmu.c, true, 2, ptrs.as_ptr()) },
+        fmi3Error
+    );
+    fmu.log.expect(fmi3Error, &["categories[1] is NULL"]);
+}
+
+#[test]
+fn blank_instance_names_are_refused() {
+    for name in [c"", c"   ", c"\t"] {
+        let log = Log::default();
+        // SAFETY: valid strings; the log outlives the call.
+        let c = unsafe {
+            fmi3InstantiateCoSimulation(
+                name.as_ptr(),
+                token().as_ptr(),
+                null(),
+                false,
+                false,
+                false,
+                false,
+                null(),
+                0,
+                &log as *const Log as *mut c_void,
+                Some(record),
+                None,
+            )
+        };
+        assert!(c.is_null(), "{name:?}");
+        log.expect(fmi3Error, &["instanceName is empty or only whitespace"]);
+    }
 }
 
 #[test]
@@ -646,4 +566,31 @@ fn a_call_while_another_runs_on_the_instance_is_refused() {
     );
     // SAFETY: live instance, freed once.
     unsafe { fmi3FreeInstance(c) };
+}
+
+#[test]
+fn the_core_events_reach_the_fmi3_master() {
+    let fmu = Fmu::with_logging();
+    fmu.init(0.0, None);
+    let s = fmu.get_state();
+    assert_eq!(fmu.set_f64(&[VR_K], &[2.0]), fmi3OK);
+    assert_eq!(fmu.set_state(s), fmi3OK);
+    // SAFETY: live instance.
+    assert_eq!(unsafe { fmi3Reset(fmu.c) }, fmi3OK);
+    let events: Vec<String> = fmu
+        .log
+        .take()
+        .into_iter()
+        .filter(|e| e.category == "logEvents" && e.status == fmi3OK)
+        .map(|e| e.message)
+        .collect();
+    assert_eq!(
+        events,
+        [
+            "initialized at t = 0",
+            "tunable parameters changed at t = 0",
+            "FMU state restored: stepComplete at t = 0",
+            "reset to the start values",
+        ]
+    );
 }

@@ -7,7 +7,7 @@
 //! "`T_wire` (vr 1): duplicate value reference, also used by `phi`".
 
 use crate::decl::{Causality, Dependencies, Initial, ModelDecl, VarType, Variability, Variable};
-use crate::logging::LogCategory;
+use crate::log::LogCategory;
 use crate::model::{Model, Variables};
 
 /// The first thing wrong with a declaration.
@@ -111,7 +111,8 @@ impl Message {
     }
 }
 
-const fn str_eq(a: &str, b: &str) -> bool {
+/// `a == b`, usable in `const` evaluation.
+pub const fn str_eq(a: &str, b: &str) -> bool {
     let (a, b) = (a.as_bytes(), b.as_bytes());
     if a.len() != b.len() {
         return false;
@@ -590,7 +591,7 @@ pub fn check_model<M: Model>() -> Result<(), String> {
 mod tests {
     use super::*;
     use crate::decl::{DefaultExperiment, Unit};
-    use crate::logging::STANDARD_LOG_CATEGORIES;
+    use crate::log::STANDARD_LOG_CATEGORIES;
 
     const fn real(
         name: &'static str,

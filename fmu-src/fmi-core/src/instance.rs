@@ -1,12 +1,12 @@
-//! One FMU instance in safe Rust: life cycle, checked variable access, stepping. The C
-//! boundary (`ffi`) turns pointers into slices, checks the call against the state machine,
-//! and calls these methods; every `Err` here becomes a logged `fmi2Error` (or `fmi2Discard`).
+//! One FMU instance in safe Rust: life cycle, checked variable access, stepping. Each skin's
+//! C boundary turns pointers into slices, checks the call against its state table, and
+//! calls these methods; every `Err` here becomes a logged Error (or Discard) status.
 
 use std::path::{Path, PathBuf};
 
 use crate::decl::{Causality, VarType, Variable};
 use crate::fmu_state::FmuStates;
-use crate::logging::{Logger, Status};
+use crate::log::{LogSink, Status};
 use crate::model::{Model, StepOutcome, Variables};
 use crate::state::{State, check_settable};
 
@@ -147,7 +147,7 @@ impl<M: Model> Instance<M> {
     /// A fresh instance in state `instantiated`, with every variable at its start value.
     /// Fails if the declaration is inconsistent (which `export_fmu!` already rules out at
     /// compile time).
-    pub fn new(resource_location: Option<&str>, log: &Logger) -> Result<Instance<M>, String> {
+    pub fn new(resource_location: Option<&str>, log: &dyn LogSink) -> Result<Instance<M>, String> {
         crate::check::check_model::<M>()?;
         let index = VrIndex::new(<M::Vars as Variables>::TABLE);
         let resource_dir = match resource_location.map(crate::uri::resource_dir) {
@@ -249,7 +249,7 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    pub fn exit_initialization_mode(&mut self, log: &Logger) -> Answer {
+    pub fn exit_initialization_mode(&mut self, log: &dyn LogSink) -> Answer {
         self.build_model()?;
         self.time = self.start_time;
         self.last_successful_time = self.start_time;
@@ -258,14 +258,14 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    pub fn terminate(&mut self, log: &Logger) -> Answer {
+    pub fn terminate(&mut self, log: &dyn LogSink) -> Answer {
         self.state = State::Terminated;
         log.event(|| format!("terminated at t = {}", self.time));
         Ok(())
     }
 
     /// Back to `instantiated` with every start value; FMU states stay valid.
-    pub fn reset(&mut self, log: &Logger) -> Answer {
+    pub fn reset(&mut self, log: &dyn LogSink) -> Answer {
         self.vars = M::Vars::start();
         self.model = None;
         self.dirty = true;
@@ -318,7 +318,7 @@ impl<M: Model> Instance<M> {
     /// type, settable now, finite, within min/max) before any is stored; tunable parameters
     /// set at a communication point are offered to [`Model::tunables_changed`], and all
     /// values of the call are restored if it refuses them.
-    pub fn set<K: Kind>(&mut self, vrs: &[u32], values: &[K::C], log: &Logger) -> Answer {
+    pub fn set<K: Kind>(&mut self, vrs: &[u32], values: &[K::C], log: &dyn LogSink) -> Answer {
         let mut tunables = false;
         for (vr, c) in vrs.iter().zip(values) {
             let Some(var) = self.variable(*vr).filter(|v| K::is(&v.ty)) else {
@@ -377,6 +377,27 @@ impl<M: Model> Instance<M> {
     /// `stepFailed` at the time the model reached (spec 4.2.3: the master may restore an FMU
     /// state and retry from `tc` with a smaller step).
     pub fn do_step(&mut self, tc: f64, h: f64) -> Answer<Success> {
+        match self.step(tc, h)? {
+            Stepped::Done(success) => Ok(success),
+            Stepped::Cut(cut) => {
+                let next = if cut.terminate {
+                    "the model asks to end the simulation there (fmi2Terminated = true)".to_string()
+                } else {
+                    format!(
+                        "restore an FMU state of t = {} and retry with a smaller step",
+                        cut.tc
+                    )
+                };
+                Err(Failure::discard(format!("{}; {next}", cut.describe())))
+            }
+        }
+    }
+
+    /// The version-independent part of a step: checks the times, runs the model and, when
+    /// the model stopped short, moves the instance to `stepFailed` at the time it reached.
+    /// The skins word the [`Cut`] for their standard (`fmi2DoStep`: [`Instance::do_step`];
+    /// `fmi3DoStep`: the FMI 3.0 skin, which then calls [`Instance::continue_after_discard`]).
+    pub fn step(&mut self, tc: f64, h: f64) -> Answer<Stepped> {
         if !(h > 0.0 && h.is_finite()) {
             return Err(Failure::error(format!(
                 "communicationStepSize = {h}; it must be positive and finite"
@@ -415,14 +436,14 @@ impl<M: Model> Instance<M> {
             StepOutcome::Ok => {
                 self.time = end;
                 self.last_successful_time = end;
-                return Ok(Success::Ok);
+                return Ok(Stepped::Done(Success::Ok));
             }
             StepOutcome::Warning(why) => {
                 self.time = end;
                 self.last_successful_time = end;
-                return Ok(Success::Warning(format!(
+                return Ok(Stepped::Done(Success::Warning(format!(
                     "the step from t = {tc} to {end}: {why}"
-                )));
+                ))));
             }
             StepOutcome::Discard { reached, why } => (reached, why, false),
             StepOutcome::Terminate { reached, why } => (reached, why, true),
@@ -438,14 +459,47 @@ impl<M: Model> Instance<M> {
         self.last_successful_time = reached;
         self.terminate_requested = terminate;
         self.state = State::StepFailed;
-        let next = if terminate {
-            "the model asks to end the simulation there (fmi2Terminated = true)".to_string()
-        } else {
-            format!("restore an FMU state of t = {tc} and retry with a smaller step")
-        };
-        Err(Failure::discard(format!(
-            "the step from t = {tc} to {end} was computed only up to t = {reached}: {why}; {next}"
-        )))
+        Ok(Stepped::Cut(Cut {
+            tc,
+            end,
+            reached,
+            why,
+            terminate,
+        }))
+    }
+
+    /// After a [`Cut`] that is not a request to terminate: back to `stepComplete` at the time
+    /// reached. FMI 3.0 has no stepFailed state: after fmi3Discard the instance stays in Step
+    /// Mode, so the next step starts at `lastSuccessfulTime` (or an FMU state is restored).
+    pub fn continue_after_discard(&mut self) {
+        if self.state == State::StepFailed && !self.terminate_requested {
+            self.state = State::StepComplete;
+        }
+    }
+
+    /// A call answered with an error that ends this instance's run (the skin's `Error`
+    /// state): only reads, FMU-state restore, Reset and FreeInstance remain.
+    pub fn enter_error(&mut self) {
+        if self.state != State::Fatal {
+            self.state = State::Error;
+        }
+    }
+
+    /// A panic: nothing but FreeInstance remains.
+    pub fn enter_fatal(&mut self) {
+        self.state = State::Fatal;
+    }
+
+    /// Number of FMU states this instance holds (for tests of FreeInstance/FreeFMUstate;
+    /// feature `test-support` only).
+    #[cfg(feature = "test-support")]
+    pub fn live_fmu_states(&self) -> usize {
+        self.fmu_states.len()
+    }
+
+    /// Whether the last step ended with the model asking to stop the simulation.
+    pub fn terminate_requested(&self) -> bool {
+        self.terminate_requested && self.state == State::StepFailed
     }
 
     /// `fmi2GetRealStatus`.
@@ -460,11 +514,42 @@ impl<M: Model> Instance<M> {
     /// with [`StepOutcome::Terminate`].
     pub fn boolean_status(&self, kind: StatusKind) -> Answer<bool> {
         match kind {
-            StatusKind::Terminated => {
-                Ok(self.terminate_requested && self.state == State::StepFailed)
-            }
+            StatusKind::Terminated => Ok(self.terminate_requested()),
             other => Err(other.not_provided("fmi2Boolean")),
         }
+    }
+}
+
+/// What [`Instance::step`] did.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Stepped {
+    /// the whole step, OK or with a warning
+    Done(Success),
+    /// the model stopped short; the instance is in `stepFailed` at `reached`
+    Cut(Cut),
+}
+
+/// A step the model did not complete.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Cut {
+    /// the step's start and its intended end, s
+    pub tc: f64,
+    pub end: f64,
+    /// where the model stopped (clamped into [tc, end]), s
+    pub reached: f64,
+    /// the model's reason
+    pub why: String,
+    /// the model asks to end the simulation (not to retry)
+    pub terminate: bool,
+}
+
+impl Cut {
+    /// "the step from t = tc to end was computed only up to t = reached: why"
+    pub fn describe(&self) -> String {
+        format!(
+            "the step from t = {} to {} was computed only up to t = {}: {}",
+            self.tc, self.end, self.reached, self.why
+        )
     }
 }
 
