@@ -54,6 +54,7 @@ fn bench_tracking() -> Vec<f64> {
         sample_period: TS,
         settle: 0.15,
         band_margin: 3.0,
+        approach_margin: 0.0,
         dwell: 0.2,
         derivative_filter: 0.05,
         feedback: true,

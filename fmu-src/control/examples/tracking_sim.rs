@@ -25,6 +25,7 @@ fn tuning() -> TrackingParams {
         settle: env_f("SETTLE", 0.15),
         band_margin: env_f("MARGIN", 3.0),
         dwell: env_f("DWELL", 0.2),
+        approach_margin: env_f("APPROACH", 0.0),
         derivative_filter: 0.05,
         feedback: env_f("FEEDBACK", 1.0) != 0.0,
         heat_path: sma_control::tracking::HeatPath::NONE,
@@ -63,7 +64,7 @@ fn run(plant_p: Params, refs: &dyn Fn(f64) -> f64, stop: f64, h: f64) -> Vec<(f6
             )
             .expect("step");
         plant.advance(cmd, h).expect("plant step");
-        if std::env::var("TRACE").is_ok() && (k + 1) % 50 == 0 {
+        if std::env::var("TRACE").is_ok() && (k + 1) % env_f("TRACE", 50.0).max(1.0) as usize == 0 {
             let m = ctrl.model();
             println!(
                 "    t {:6.2} φ {:8.4} cmd {:7.2} fb {:+.3} βA {:+.3} βM {:+.3} ξnow {:.4} ξseen {:.4} ξp {:.4} φpred {:.3}",
@@ -187,6 +188,9 @@ fn main() {
     if n > 0 {
         let mut seed = 2026u64;
         let mut ok = 0;
+        // the robustness study's rule: within ±0.5° at the end and at most 1° past the target
+        let mut study_ok = [0usize; 2];
+        let mut overs = [Vec::new(), Vec::new()];
         for i in 0..n {
             let mut u = || 2.0 * lcg(&mut seed) - 1.0;
             let mut p = nominal;
@@ -219,6 +223,14 @@ fn main() {
                 let tr = run(p, &|_| r, 20.0, 1e-3);
                 let a = analyse(&tr, r, 0.5, 0.0, 20.0);
                 let good = a.settle.is_some_and(|s| s <= 4.0) && (a.end - r).abs() <= 0.1;
+                let j = usize::from(r > 15.0);
+                overs[j].push(a.overshoot);
+                if std::env::var("OVER").is_ok() && a.overshoot > 1.0 {
+                    println!("  plant {i} at {r}°: overshoot {:.2}", a.overshoot);
+                }
+                if a.settle.is_some() && a.overshoot <= 1.0 {
+                    study_ok[j] += 1;
+                }
                 pass &= good;
                 line += &format!(" {r}: {} {:.3}", fmt_settle(a.settle), a.end);
             }
@@ -229,5 +241,21 @@ fn main() {
             }
         }
         println!("random plants: {ok}/{n} pass");
+        for (j, r) in [10, 20].iter().enumerate() {
+            let v = &mut overs[j];
+            if v.is_empty() {
+                continue;
+            }
+            v.sort_by(f64::total_cmp);
+            let q = |f: f64| v[((v.len() - 1) as f64 * f).round() as usize];
+            println!(
+                "  {r}°: settled with overshoot <= 1°: {}/{}; overshoot p50 {:.2} p95 {:.2} max {:.2}",
+                study_ok[j],
+                v.len(),
+                q(0.5),
+                q(0.95),
+                q(1.0)
+            );
+        }
     }
 }

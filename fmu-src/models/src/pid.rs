@@ -62,6 +62,8 @@ fmi2::variables! {
         tau_passive: Real { vr: 111, causality: Parameter, variability: Fixed, initial: Exact, start: 0.985, unit: "s", min: 0.0 },
         /// tracking: ambient temperature the wire cools towards on that heat path, degC
         T_ambient: Real { vr: 112, causality: Parameter, variability: Fixed, initial: Exact, start: 23.0, unit: "degC" },
+        /// tracking: how far short of phi_ref a move along a branch not yet observed aims, completed once the observer has seen the plant, deg; 0 = off
+        approach_margin: Real { vr: 113, causality: Parameter, variability: Tunable, initial: Exact, start: 0.0, unit: "deg", min: 0.0 },
         /// paper: add the open-loop pre-compensator T_ff(phi_ref) to the PID output
         feedforward: Boolean { vr: 200, causality: Parameter, variability: Tunable, initial: Exact, start: true },
         /// tracking: the feedback scheduled over the Table I linearisations while on a branch

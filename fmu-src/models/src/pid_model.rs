@@ -86,6 +86,7 @@ pub fn tuning(v: &PidVars) -> TrackingParams {
         settle: v.settle,
         band_margin: v.band_margin,
         dwell: v.dwell,
+        approach_margin: v.approach_margin,
         derivative_filter: v.T_filter,
         feedback: v.tracking_feedback,
         heat_path: HeatPath {
@@ -147,6 +148,7 @@ pub fn save(c: &Tracking, w: &mut Writer) {
     w.f64(s.dwell_until);
     w.f64(s.dwell_temp);
     w.bool(s.heating);
+    w.f64(s.approach_at);
     let m = c.model();
     w.f64(m.kin.k_a);
     w.f64(m.kin.k_m);
@@ -198,6 +200,7 @@ pub fn load(v: &PidVars, r: &mut Reader) -> Result<Tracking, String> {
         dwell_until: time_or_never(r)?,
         dwell_temp: r.finite_f64()?,
         heating: r.bool()?,
+        approach_at: time_or_never(r)?,
     };
     if state.prev_phi.is_infinite() || state.prev_error.is_infinite() {
         return Err("FMU state holds an infinite previous sample".into());

@@ -77,6 +77,9 @@ pub struct TrackingParams {
     pub band_margin: f64,
     /// time the command stays on the branch after a move, s
     pub dwell: f64,
+    /// how far short of the reference a move along a branch the observer has not yet seen
+    /// aims, deg (0: off); the move is completed once the plant has been observed
+    pub approach_margin: f64,
     /// time constant of the feedback's derivative filter, s
     pub derivative_filter: f64,
     /// scheduled feedback on (true) or off
@@ -125,7 +128,7 @@ impl std::error::Error for TrackingError {}
 impl TrackingParams {
     pub fn validate(&self) -> Result<(), TrackingError> {
         let hp = &self.heat_path;
-        let checks: [(&'static str, f64, bool, &'static str); 10] = [
+        let checks: [(&'static str, f64, bool, &'static str); 11] = [
             (
                 "tau_drive",
                 hp.tau_drive,
@@ -155,6 +158,12 @@ impl TrackingParams {
                 "must be >= 0",
             ),
             ("dwell", self.dwell, self.dwell >= 0.0, "must be >= 0"),
+            (
+                "approach_margin",
+                self.approach_margin,
+                self.approach_margin >= 0.0,
+                "must be >= 0",
+            ),
             (
                 "T_filter",
                 self.derivative_filter,
@@ -216,6 +225,9 @@ pub struct TrackingState {
     pub dwell_temp: f64,
     /// branch of the last move (the schedule position): true = heating
     pub heating: bool,
+    /// time of the last move aimed short by `approach_margin`, s (−inf: none); until the
+    /// observer has looked at the plant after that move arrived, the aim is held
+    pub approach_at: f64,
 }
 
 /// Inputs held over one communication step.
@@ -308,6 +320,7 @@ impl Tracking {
             dwell_until: f64::NEG_INFINITY,
             dwell_temp: t_wire0,
             heating: true,
+            approach_at: f64::NEG_INFINITY,
         };
         Ok(Tracking {
             inverse: Inverse::new(&model, params.t_min, params.t_max, params.band_margin),
@@ -563,13 +576,50 @@ impl Tracking {
         s.t_cold = m.t_seen;
     }
 
+    /// The cautious first move: along a branch the observer has not seen the plant move on,
+    /// aim `approach_margin` short of `phi_ref` (erring short costs a second heating or
+    /// cooling along the same branch, erring long a reversal across the band), and hold that
+    /// aim until the observer has looked at the plant after the move arrived; the move is
+    /// then completed on the learnt branch. A move shorter than the margin goes straight.
+    fn approach(&mut self, ts: f64, mv: Move, phi_ref: f64) -> Move {
+        let m = &self.model;
+        let s = &mut self.state;
+        let (aim, unseen) = match mv {
+            Move::Heat { .. } => (
+                phi_ref + self.params.approach_margin,
+                s.heat_point.0.is_nan(),
+            ),
+            Move::Cool { .. } => (
+                phi_ref - self.params.approach_margin,
+                s.cool_point.0.is_nan(),
+            ),
+            Move::Hold(_) => return mv,
+        };
+        let arrival = s.approach_at + m.delay_samples * self.params.sample_period;
+        let pending = s.last_observation <= arrival;
+        let short = self.inverse.solve(&m.kin, m.xi_now, aim);
+        let same_kind = std::mem::discriminant(&short) == std::mem::discriminant(&mv);
+        if same_kind && unseen {
+            s.approach_at = ts;
+            short
+        } else if matches!(short, Move::Hold(_)) && pending {
+            short
+        } else {
+            mv
+        }
+    }
+
     /// Steps 3–4: the inverse from the undelayed copy, the dwell, the scheduled feedback.
     fn decide(&mut self, ts: f64, inputs: TrackingInputs) -> (f64, SampleInfo) {
         let p = self.params;
         let dt = p.sample_period;
         let m = &self.model;
+        let mut mv = self.inverse.solve(&m.kin, m.xi_now, inputs.phi_ref_deg);
+        if p.approach_margin > 0.0 {
+            mv = self.approach(ts, mv, inputs.phi_ref_deg);
+        }
+        let m = &self.model;
         let s = &mut self.state;
-        let mv = self.inverse.solve(&m.kin, m.xi_now, inputs.phi_ref_deg);
         let on_branch;
         let feedforward = match mv {
             Move::Heat { t, .. } | Move::Cool { t, .. } => {
