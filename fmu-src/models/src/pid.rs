@@ -483,6 +483,25 @@ mod tests {
         assert!(PidController::initialize(&mut v, 0.0).is_ok());
     }
 
+    #[test]
+    fn a_negative_approach_margin_is_refused_with_the_variable_named() {
+        let mut v = PidVars::start();
+        v.approach_margin = -1.0;
+        let e = PidController::initialize(&mut v, 0.0)
+            .err()
+            .expect("refused");
+        assert!(
+            e.contains("approach_margin = -1") && e.contains(">= 0"),
+            "{e}"
+        );
+        // and when set so mid-run (it is tunable)
+        let mut v = PidVars::start();
+        let mut c = PidController::initialize(&mut v, 0.0).expect("valid");
+        v.approach_margin = f64::NAN;
+        let e = c.tunables_changed(&mut v).expect_err("refused");
+        assert!(e.contains("approach_margin = NaN"), "{e}");
+    }
+
     fn run(c: &mut PidController, v: &mut PidVars, from: usize, n: usize) -> Vec<f64> {
         (from..from + n)
             .map(|k| {
@@ -496,11 +515,22 @@ mod tests {
 
     #[test]
     fn a_saved_tracking_state_continues_bit_for_bit() {
+        saved_state_continues(0.0);
+    }
+
+    #[test]
+    fn a_saved_state_with_a_short_move_pending_continues_bit_for_bit() {
+        // the time of the short first move is memory (the state carries it)
+        saved_state_continues(2.0);
+    }
+
+    fn saved_state_continues(approach_margin: f64) {
         let mut v = PidVars::start();
         v.phi_ref = 10.0;
         v.phi = 32.0;
         v.phi0 = 32.0;
         v.T_phi0 = 23.0;
+        v.approach_margin = approach_margin;
         let mut a = PidController::initialize(&mut v, 0.0).expect("valid");
         run(&mut a, &mut v, 0, 700);
         let mut w = Writer::new();

@@ -25,6 +25,7 @@
 //!    command limits as in the PID.
 //! 5. The command is clipped to [T_min, T_max] and issued to the internal model.
 
+mod approach;
 mod inverse;
 mod kinetics;
 mod model;
@@ -574,39 +575,6 @@ impl Tracking {
         s.xi_observed = xi_plant;
         s.t_hot = m.t_seen;
         s.t_cold = m.t_seen;
-    }
-
-    /// The cautious first move: along a branch the observer has not seen the plant move on,
-    /// aim `approach_margin` short of `phi_ref` (erring short costs a second heating or
-    /// cooling along the same branch, erring long a reversal across the band), and hold that
-    /// aim until the observer has looked at the plant after the move arrived; the move is
-    /// then completed on the learnt branch. A move shorter than the margin goes straight.
-    fn approach(&mut self, ts: f64, mv: Move, phi_ref: f64) -> Move {
-        let m = &self.model;
-        let s = &mut self.state;
-        let (aim, unseen) = match mv {
-            Move::Heat { .. } => (
-                phi_ref + self.params.approach_margin,
-                s.heat_point.0.is_nan(),
-            ),
-            Move::Cool { .. } => (
-                phi_ref - self.params.approach_margin,
-                s.cool_point.0.is_nan(),
-            ),
-            Move::Hold(_) => return mv,
-        };
-        let arrival = s.approach_at + m.delay_samples * self.params.sample_period;
-        let pending = s.last_observation <= arrival;
-        let short = self.inverse.solve(&m.kin, m.xi_now, aim);
-        let same_kind = std::mem::discriminant(&short) == std::mem::discriminant(&mv);
-        if same_kind && unseen {
-            s.approach_at = ts;
-            short
-        } else if matches!(short, Move::Hold(_)) && pending {
-            short
-        } else {
-            mv
-        }
     }
 
     /// Steps 3–4: the inverse from the undelayed copy, the dwell, the scheduled feedback.
