@@ -31,8 +31,9 @@ impl Tracking {
             ),
             Move::Hold(_) => return mv,
         };
+        // a short move is waiting until the observer has looked after it reached the plant
         let arrival = s.approach_at + m.delay_samples * self.params.sample_period;
-        let pending = s.last_observation <= arrival;
+        let pending = s.approach_at > f64::NEG_INFINITY && s.last_observation <= arrival;
         let short = self.inverse.solve(&m.kin, m.xi_now, aim);
         let same_kind = std::mem::discriminant(&short) == std::mem::discriminant(&mv);
         if same_kind && unseen {
