@@ -25,6 +25,7 @@
 //!    command limits as in the PID.
 //! 5. The command is clipped to [T_min, T_max] and issued to the internal model.
 
+mod approach;
 mod inverse;
 mod kinetics;
 mod model;
@@ -77,6 +78,9 @@ pub struct TrackingParams {
     pub band_margin: f64,
     /// time the command stays on the branch after a move, s
     pub dwell: f64,
+    /// how far short of the reference a move along a branch the observer has not yet seen
+    /// aims, deg (0: off); the move is completed once the plant has been observed
+    pub approach_margin: f64,
     /// time constant of the feedback's derivative filter, s
     pub derivative_filter: f64,
     /// scheduled feedback on (true) or off
@@ -125,7 +129,7 @@ impl std::error::Error for TrackingError {}
 impl TrackingParams {
     pub fn validate(&self) -> Result<(), TrackingError> {
         let hp = &self.heat_path;
-        let checks: [(&'static str, f64, bool, &'static str); 10] = [
+        let checks: [(&'static str, f64, bool, &'static str); 11] = [
             (
                 "tau_drive",
                 hp.tau_drive,
@@ -155,6 +159,12 @@ impl TrackingParams {
                 "must be >= 0",
             ),
             ("dwell", self.dwell, self.dwell >= 0.0, "must be >= 0"),
+            (
+                "approach_margin",
+                self.approach_margin,
+                self.approach_margin >= 0.0,
+                "must be >= 0",
+            ),
             (
                 "T_filter",
                 self.derivative_filter,
@@ -216,6 +226,9 @@ pub struct TrackingState {
     pub dwell_temp: f64,
     /// branch of the last move (the schedule position): true = heating
     pub heating: bool,
+    /// time of the last move aimed short by `approach_margin`, s (−inf: none); until the
+    /// observer has looked at the plant after that move arrived, the aim is held
+    pub approach_at: f64,
 }
 
 /// Inputs held over one communication step.
@@ -308,6 +321,7 @@ impl Tracking {
             dwell_until: f64::NEG_INFINITY,
             dwell_temp: t_wire0,
             heating: true,
+            approach_at: f64::NEG_INFINITY,
         };
         Ok(Tracking {
             inverse: Inverse::new(&model, params.t_min, params.t_max, params.band_margin),
@@ -568,8 +582,12 @@ impl Tracking {
         let p = self.params;
         let dt = p.sample_period;
         let m = &self.model;
+        let mut mv = self.inverse.solve(&m.kin, m.xi_now, inputs.phi_ref_deg);
+        if p.approach_margin > 0.0 {
+            mv = self.approach(ts, mv, inputs.phi_ref_deg);
+        }
+        let m = &self.model;
         let s = &mut self.state;
-        let mv = self.inverse.solve(&m.kin, m.xi_now, inputs.phi_ref_deg);
         let on_branch;
         let feedforward = match mv {
             Move::Heat { t, .. } | Move::Cool { t, .. } => {
