@@ -5,6 +5,8 @@
 
 #include <stddef.h>
 
+#include "common.h"
+
 typedef void *fmi2Component;
 typedef void *fmi2FMUstate;
 typedef unsigned int fmi2ValueReference;
@@ -20,14 +22,6 @@ typedef struct {
     void (*stepFinished)(void *, fmi2Status);
     void *componentEnvironment;
 } fmi2CallbackFunctions;
-
-#define MAX_VARS 128
-
-typedef struct {
-    fmi2ValueReference vr[MAX_VARS];
-    int input[MAX_VARS]; /* causality="input" */
-    int n;
-} VarList;
 
 typedef struct {
     void *lib;
@@ -61,16 +55,7 @@ typedef struct {
 void fmu_load(Fmu *fmu, const char *dir);
 void fmu_unload(Fmu *fmu);
 
-/* Callbacks whose logger formats each message and counts it in *count (errors in
- * *errors); messages are printed when `verbose`. */
-typedef struct {
-    long count;
-    long errors;
-    int verbose;
-} LogCount;
+/* Callbacks whose logger formats each message and counts it in *log (common.h). */
 fmi2CallbackFunctions fmu_callbacks(LogCount *log);
-
-/* Exits with a message unless s == expected. */
-void expect_status(const char *what, fmi2Status s, fmi2Status expected);
 
 #endif

@@ -13,6 +13,7 @@ if [[ ! -f $dist/SmaFinger.fmu ]]; then
 fi
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-cc -std=c11 -O2 -Wall -Wextra -Werror -o "$work/soak" tests/soak/soak.c tests/memcheck/fmu.c -ldl -lm
+cc -std=c11 -O2 -Wall -Wextra -Werror -o "$work/soak" tests/soak/soak.c tests/memcheck/fmu.c \
+  tests/memcheck/common.c -ldl -lm
 python3 -m zipfile -e "$dist/SmaFinger.fmu" "$work/SmaFinger"
 "$work/soak" "$work/SmaFinger" "$steps"
