@@ -32,7 +32,7 @@ def _run(args):
           f"{t['workers']} workers, engine {study.engine}: {t['samples_per_s']:.2f} samples/s, "
           f"{t['per_run_s'] * 1e3:.1f} ms per run")
     for g in data["per_grid_point"]:
-        print(f"  {plots._label(g['point'])}: success {g['success_rate']:.1%} of {g['runs']}"
+        print(f"  {plots.point_label(g['point'])}: success {g['success_rate']:.1%} of {g['runs']}"
               f"{failed(g)}")
     print(f"wrote {os.path.join(out, output.RESULTS)}, {output.SUMMARY}, " + ", ".join(os.path.basename(p) for p in written))
     return 0

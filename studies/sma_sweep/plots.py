@@ -24,7 +24,7 @@ def _plt():
     return plt
 
 
-def _label(point):
+def point_label(point):
     return ", ".join(f"{k} = {v:g}" if isinstance(v, float) else f"{k} = {v}" for k, v in point.items()) or "all runs"
 
 
@@ -58,10 +58,10 @@ def success_by_parameter(df, summary, path):
             if v["kind"] in ("list", "grid") or len(np.unique(x)) <= BINS:
                 values = np.unique(x)
                 rate = [ok[x == u].mean() for u in values]
-                ax.plot(values.astype(float), rate, "o-", label=_label(g["point"]))
+                ax.plot(values.astype(float), rate, "o-", label=point_label(g["point"]))
             else:
                 centers, rate = _binned(x.astype(float), ok, _bins(len(x), BINS))
-                ax.plot(centers, rate, "o-", label=_label(g["point"]))
+                ax.plot(centers, rate, "o-", label=point_label(g["point"]))
         ax.set_xlabel(v["name"])
         ax.set_ylabel("success rate")
         ax.set_ylim(-0.05, 1.05)
@@ -94,7 +94,7 @@ def envelope(df, summary, traj, path):
             ax.plot(time, p50, label="median")
         if target is not None:
             ax.axhline(target, color="k", linestyle=":", linewidth=0.8, label="reference")
-        ax.set_title(f"{_label(g['point'])} ({len(runs)} runs)", fontsize=9)
+        ax.set_title(f"{point_label(g['point'])} ({len(runs)} runs)", fontsize=9)
         ax.set_xlabel("time (s)")
         ax.set_ylabel("angle φ (deg)")
         ax.grid(alpha=0.3)
@@ -148,7 +148,7 @@ def success_map(df, summary, path):
         ax.scatter(x[~good_runs], y[~good_runs], s=10, c="k", marker="x", linewidths=0.6, label="failure")
         ax.set_xlabel(xname)
         ax.set_ylabel(yname)
-        ax.set_title(_label(g["point"]), fontsize=9)
+        ax.set_title(point_label(g["point"]), fontsize=9)
     for ax in list(axes.flat)[len(points):]:
         ax.set_visible(False)
     fig.colorbar(image, ax=axes.ravel().tolist(), label="success rate")

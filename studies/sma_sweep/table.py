@@ -1,6 +1,8 @@
 """A finished study's summary as a markdown table, one row per grid point, ready to paste
 into a document (`sma-sweep table DIR`), so the figures there are printed, not retyped."""
 
+from .plots import point_label
+
 HEADER = ("| grid point | runs | success | settling p5 / p50 / p95 (s) | overshoot p50 / p95 (deg) "
           "| final error p50 (deg) | failed runs |")
 RULE = "|---|---:|---:|---|---|---:|---:|"
@@ -16,17 +18,12 @@ def _spread(metric, keys, digits):
     return " / ".join(_fmt(metric[k], digits) for k in keys)
 
 
-def _point(point):
-    return ", ".join(f"{k} = {v:g}" if isinstance(v, float) else f"{k} = {v}"
-                     for k, v in point.items()) or "all runs"
-
-
 def row(group):
     """One table row of a `per_grid_point` entry of summary.json."""
     m = group["metrics"]
     success = "-" if group["success_rate"] is None else f"{group['success_rate']:.1%}"
     final = m["final_error"]["p50"] if m["final_error"] else None
-    return (f"| {_point(group['point'])} | {group['runs']} | {success} "
+    return (f"| {point_label(group['point'])} | {group['runs']} | {success} "
             f"| {_spread(m['settling_time'], ('p5', 'p50', 'p95'), 3)} "
             f"| {_spread(m['overshoot'], ('p50', 'p95'), 2)} "
             f"| {_fmt(final, 2)} | {group['failed_runs']} |")
