@@ -8,7 +8,7 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use crate::instance::{Answer, Failure, Instance, Success};
-use crate::log::{LogCategory, LogSink, Status};
+use crate::log::{LogCategory, LogSink, LogSinkExt, Status};
 use crate::model::Model;
 
 /// Exclusive use of one instance for the duration of a call; released on drop.

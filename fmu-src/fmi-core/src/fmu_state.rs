@@ -20,7 +20,7 @@ use std::ffi::c_void;
 
 pub(crate) use crate::handles::FmuStates;
 use crate::instance::{Answer, Failure, Instance};
-use crate::log::LogSink;
+use crate::log::{LogSink, LogSinkExt};
 use crate::model::{Model, Variables};
 use crate::snapshot::{Reader, Writer};
 use crate::state::State;

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use crate::decl::{Causality, VarType, Variable};
 use crate::fmu_state::FmuStates;
-use crate::log::{LogSink, Status};
+use crate::log::{LogSink, LogSinkExt, Status};
 use crate::model::{Model, StepOutcome, Variables};
 use crate::state::{State, check_settable};
 

@@ -117,22 +117,42 @@ pub trait LogSink: Send + Sync {
     fn send(&self, status: Status, category: LogCategory, text: &str);
 }
 
-impl dyn LogSink + '_ {
+/// The filtered senders every sink gets from its `enabled` and `send` (the FMI 2.0 and FMI 3.0
+/// loggers and `dyn LogSink` alike), so neither skin restates them. A separate trait because
+/// its methods are generic over the text closure, which a `dyn`-compatible trait cannot be.
+pub trait LogSinkExt: LogSink {
     /// Formats and sends `text()` only if its category passes.
-    pub fn log_with(&self, status: Status, category: LogCategory, text: impl FnOnce() -> String) {
+    fn log_with(&self, status: Status, category: LogCategory, text: impl FnOnce() -> String) {
         if self.enabled(category) {
             self.send(status, category, &text());
         }
     }
 
-    pub fn event(&self, text: impl FnOnce() -> String) {
+    fn event(&self, text: impl FnOnce() -> String) {
         self.log_with(Status::Ok, LogCategory::Events, text);
     }
 
-    pub fn warning(&self, text: impl FnOnce() -> String) {
+    fn warning(&self, text: impl FnOnce() -> String) {
         self.log_with(Status::Warning, LogCategory::StatusWarning, text);
     }
+
+    fn error(&self, text: &str) {
+        self.log_with(Status::Error, LogCategory::StatusError, || text.to_string());
+    }
+
+    fn fatal(&self, text: &str) {
+        self.log_with(Status::Fatal, LogCategory::StatusFatal, || text.to_string());
+    }
+
+    /// A warning whatever the filter says: for the one answer that concerns the filter
+    /// itself (SetDebugLogging naming an unknown category), which the filter being set
+    /// cannot be trusted to let through.
+    fn warning_unfiltered(&self, text: &str) {
+        self.send(Status::Warning, LogCategory::StatusWarning, text);
+    }
 }
+
+impl<T: LogSink + ?Sized> LogSinkExt for T {}
 
 /// Which of the declared log categories are on: the rules both skins share (the FMI 2.0
 /// logger here, the FMI 3.0 `logMessage` logger in fmi3). Each category is switched on its

@@ -16,7 +16,7 @@ use fmi_core::boundary::{Busy, busy_message, check_array, guarded, panic_text};
 
 use crate::abi::*;
 use crate::instance::{Answer, Failure, Instance, Kind, StatusKind, Success};
-use crate::logging::Logger;
+use crate::logging::{LogSinkExt, Logger};
 use crate::model::Model;
 use crate::state::{Func, State, allowed_names};
 

@@ -15,7 +15,9 @@ use std::ffi::{CStr, CString, c_void};
 
 use crate::abi::{fmi2CallbackFunctions, fmi2CallbackLogger};
 
-pub use fmi_core::log::{CategoryFilter, LogCategory, LogSink, STANDARD_LOG_CATEGORIES, Status};
+pub use fmi_core::log::{
+    CategoryFilter, LogCategory, LogSink, LogSinkExt, STANDARD_LOG_CATEGORIES, Status,
+};
 
 /// The master's `componentEnvironment`: an opaque value we only hand back to its logger.
 #[derive(Clone, Copy, Debug)]
@@ -73,43 +75,6 @@ impl Logger {
     /// Whether a message of this category would be sent now.
     pub fn enabled(&self, category: LogCategory) -> bool {
         self.callback.is_some() && self.filter.passes(category)
-    }
-
-    /// Sends `text` if its category passes the filter.
-    pub fn log(&self, status: Status, category: LogCategory, text: &str) {
-        if self.enabled(category) {
-            self.send_now(status, category, text);
-        }
-    }
-
-    /// Like [`Logger::log`], but formats only if the message will be sent.
-    pub fn log_with(&self, status: Status, category: LogCategory, text: impl FnOnce() -> String) {
-        if self.enabled(category) {
-            self.send_now(status, category, &text());
-        }
-    }
-
-    /// Sends a warning whatever the filter says: for the one answer that concerns the filter
-    /// itself (fmi2SetDebugLogging naming an unknown category), which the filter being set
-    /// cannot be trusted to let through.
-    pub fn warning_unfiltered(&self, text: &str) {
-        self.send_now(Status::Warning, LogCategory::StatusWarning, text);
-    }
-
-    pub fn error(&self, text: &str) {
-        self.log(Status::Error, LogCategory::StatusError, text);
-    }
-
-    pub fn fatal(&self, text: &str) {
-        self.log(Status::Fatal, LogCategory::StatusFatal, text);
-    }
-
-    pub fn event(&self, text: impl FnOnce() -> String) {
-        self.log_with(Status::Ok, LogCategory::Events, text);
-    }
-
-    pub fn warning(&self, text: impl FnOnce() -> String) {
-        self.log_with(Status::Warning, LogCategory::StatusWarning, text);
     }
 
     fn send_now(&self, status: Status, category: LogCategory, text: &str) {

@@ -14,6 +14,7 @@ use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
 use fmi_core::boundary::{Busy, busy_message, check_array, guarded, panic_text};
 use fmi_core::instance::{Answer, Failure, Instance, Kind, Stepped, Success};
+use fmi_core::log::LogSinkExt;
 use fmi_core::model::Model;
 
 use crate::abi::*;

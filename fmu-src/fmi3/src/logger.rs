@@ -58,21 +58,8 @@ impl Logger {
         self.filter.set_categories(on, names)
     }
 
-    /// Sends `text()` if the callback exists and the category is on.
-    pub fn log_with(&self, status: Status, category: LogCategory, text: impl FnOnce() -> String) {
-        if self.enabled(category) {
-            self.send(status, category, &text());
-        }
-    }
-
     pub fn enabled(&self, category: LogCategory) -> bool {
         self.callback.is_some() && self.filter.passes(category)
-    }
-
-    /// A warning whatever the filter says: for the answer about the filter itself
-    /// (fmi3SetDebugLogging naming an unknown category).
-    pub fn warning_unfiltered(&self, text: &str) {
-        self.send(Status::Warning, LogCategory::StatusWarning, text);
     }
 
     fn send(&self, status: Status, category: LogCategory, text: &str) {
@@ -91,18 +78,6 @@ impl Logger {
                 message.as_ptr(),
             )
         };
-    }
-
-    pub fn error(&self, text: &str) {
-        self.log_with(Status::Error, LogCategory::StatusError, || text.to_string());
-    }
-
-    pub fn fatal(&self, text: &str) {
-        self.log_with(Status::Fatal, LogCategory::StatusFatal, || text.to_string());
-    }
-
-    pub fn event(&self, text: impl FnOnce() -> String) {
-        self.log_with(Status::Ok, LogCategory::Events, text);
     }
 }
 
