@@ -52,16 +52,15 @@ pub fn write_fmu_at(
     out: &Path,
     generation: &Generation,
 ) -> Result<(), Error> {
-    let guid = verified(decl, guid, fmi2::guid(decl))?;
-    let xml = model_description_xml(decl, guid, generation)?;
-    let library = read_verified_library(so_path, decl.model_identifier, guid)?;
-    let entries = fmu_entries(
-        xml,
-        vec![(library_path(decl), library)],
-        index_html(decl, guid, doc_extra, &[]),
-        Vec::new(),
-    );
-    write_zip_atomically(out, &entries, zip_time(generation))
+    write_host_fmu(
+        FmiVersion::Fmi2,
+        decl,
+        guid,
+        so_path,
+        doc_extra,
+        out,
+        generation,
+    )
 }
 
 /// The FMI 3.0 twin of [`write_fmu_at`]: the FMI 3.0 XML, `binaries/x86_64-linux/<id>.so`
@@ -74,15 +73,32 @@ pub fn write_fmu3_at(
     out: &Path,
     generation: &Generation,
 ) -> Result<(), Error> {
-    let token = verified(decl, token, fmi3::decl3::token(decl))?;
-    let xml = model_description::fmi3::model_description_xml(decl, token, generation)?;
-    let library = read_verified_library(so_path, decl.model_identifier, token)?;
-    let entries = fmu_entries(
-        xml,
-        vec![(library_path_fmi3(decl), library)],
-        index_html_fmi3(decl, token, doc_extra, &[]),
-        Vec::new(),
-    );
+    write_host_fmu(
+        FmiVersion::Fmi3,
+        decl,
+        token,
+        so_path,
+        doc_extra,
+        out,
+        generation,
+    )
+}
+
+/// An FMU of `version` with the one x86_64 Linux library at `so_path` (not checked for its
+/// format: the archive tests pack a fake library).
+fn write_host_fmu(
+    version: FmiVersion,
+    decl: &ModelDecl,
+    guid: &[u8; 39],
+    so_path: &Path,
+    doc_extra: &str,
+    out: &Path,
+    generation: &Generation,
+) -> Result<(), Error> {
+    let (guid, xml, page) = version.describe(decl, guid, doc_extra, &[], generation)?;
+    let library = read_verified_library(so_path, decl.model_identifier, guid)?;
+    let path = platform_library_path(version, Platform::LinuxX86_64, decl);
+    let entries = fmu_entries(xml, vec![(path, library)], page, Vec::new());
     write_zip_atomically(out, &entries, zip_time(generation))
 }
 
@@ -91,6 +107,42 @@ pub fn write_fmu3_at(
 pub enum FmiVersion {
     Fmi2,
     Fmi3,
+}
+
+impl FmiVersion {
+    /// The identity `decl` hashes to in this version: the FMI 2.0 GUID, or the FMI 3.0
+    /// instantiation token (which hashes the FMI 3.0 declaration, so the two differ).
+    pub fn identity(self, decl: &ModelDecl) -> [u8; 39] {
+        match self {
+            FmiVersion::Fmi2 => fmi2::guid(decl),
+            FmiVersion::Fmi3 => fmi3::decl3::token(decl),
+        }
+    }
+
+    /// The identity as text after checking `guid` is this version's ([`FmiVersion::identity`]),
+    /// the modelDescription.xml and the documentation page (linking `documents`).
+    fn describe<'g>(
+        self,
+        decl: &ModelDecl,
+        guid: &'g [u8; 39],
+        doc_extra: &str,
+        documents: &[&str],
+        generation: &Generation,
+    ) -> Result<(&'g str, String, String), Error> {
+        let guid = verified(decl, guid, self.identity(decl))?;
+        Ok(match self {
+            FmiVersion::Fmi2 => (
+                guid,
+                model_description_xml(decl, guid, generation)?,
+                index_html(decl, guid, doc_extra, documents),
+            ),
+            FmiVersion::Fmi3 => (
+                guid,
+                model_description::fmi3::model_description_xml(decl, guid, generation)?,
+                index_html_fmi3(decl, guid, doc_extra, documents),
+            ),
+        })
+    }
 }
 
 /// One platform's library for an FMU.
@@ -111,8 +163,8 @@ pub struct ExtraFile {
 pub struct Archive<'a> {
     pub version: FmiVersion,
     pub decl: &'a ModelDecl,
-    /// the identity compiled into the libraries, checked again here: `fmi2::guid(decl)` for
-    /// FMI 2.0, `fmi3::decl3::token(decl)` for FMI 3.0
+    /// the identity compiled into the libraries, checked again here against
+    /// [`FmiVersion::identity`]
     pub guid: &'a [u8; 39],
     /// one library per platform, each put in its platform's folder
     pub binaries: Vec<Binary>,
@@ -130,22 +182,14 @@ pub fn write_fmu_platforms(
     generation: &Generation,
 ) -> Result<(), Error> {
     let decl = archive.decl;
-    let expected = match archive.version {
-        FmiVersion::Fmi2 => fmi2::guid(decl),
-        FmiVersion::Fmi3 => fmi3::decl3::token(decl),
-    };
-    let guid = verified(decl, archive.guid, expected)?;
     let documents: Vec<&str> = archive.extras.iter().map(|e| e.path.as_str()).collect();
-    let (xml, page) = match archive.version {
-        FmiVersion::Fmi2 => (
-            model_description_xml(decl, guid, generation)?,
-            index_html(decl, guid, archive.doc_extra, &documents),
-        ),
-        FmiVersion::Fmi3 => (
-            model_description::fmi3::model_description_xml(decl, guid, generation)?,
-            index_html_fmi3(decl, guid, archive.doc_extra, &documents),
-        ),
-    };
+    let (guid, xml, page) = archive.version.describe(
+        decl,
+        archive.guid,
+        archive.doc_extra,
+        &documents,
+        generation,
+    )?;
     let mut libraries = Vec::new();
     for b in &archive.binaries {
         let bytes = read_verified_library_for(&b.path, b.platform, decl.model_identifier, guid)?;
@@ -202,17 +246,6 @@ fn fmu_entries(
         });
     }
     entries
-}
-
-/// Where FMI 3.0 masters look for the Linux x86_64 binary (FMI 3.0 §2.5.1.4: `<arch>-<os>`).
-pub fn library_path_fmi3(decl: &ModelDecl) -> String {
-    format!("binaries/x86_64-linux/{}.so", decl.model_identifier)
-}
-
-/// Where FMI 2.0 masters look for the Linux x86_64 binary: no `lib` prefix, the stem is the
-/// modelIdentifier (spec 2.3).
-pub fn library_path(decl: &ModelDecl) -> String {
-    format!("binaries/linux64/{}.so", decl.model_identifier)
 }
 
 /// The GUID (or token) as text, after checking it is the one the declaration hashes to

@@ -12,7 +12,7 @@
 use sma_control::tracking::{HeatPath, SchedulePoint};
 use sma_control::tracking_schedule::POINTS;
 use sma_control::{Tracking, TrackingInputs, TrackingParams};
-use sma_physics::{Mode, Params, Plant};
+use sma_physics::{Mode, Outputs, Params, Plant};
 use sma_thermal::{Drive, ThermalParams, WireThermal};
 
 static SCHEDULE: &[SchedulePoint] = &POINTS;
@@ -197,28 +197,7 @@ fn run(case: &Case, refs: &dyn Fn(f64) -> f64) -> Result<Vec<Row>, String> {
         plant.advance(t_wire, case.h).map_err(|e| e.to_string())?;
         let o = plant.outputs();
         if moves {
-            let s = ctrl.state();
-            let mv = (s.dwell_until, s.heating, s.dwell_temp);
-            if mv.0 != last_move.0
-                && (mv.1 != last_move.1
-                    || (mv.2 - last_move.2).abs() > 0.05
-                    || mv.0 > last_move.0 + 0.011)
-            {
-                println!(
-                    "    move t {t:.3} {} to {:.2} (plant ξ {:.3}, φ {:.2}; βA {:+.2} kA {:.3} βM {:+.2} D {:.3}) doubt {} miss {:.2}",
-                    if s.heating { "heat" } else { "cool" },
-                    s.dwell_temp,
-                    o.xi,
-                    o.phi_deg,
-                    ctrl.model().kin.beta_a,
-                    ctrl.model().kin.k_a,
-                    ctrl.model().kin.beta_m,
-                    ctrl.delay(),
-                    s.heat_doubt,
-                    s.heat_miss
-                );
-            }
-            last_move = mv;
+            print_move(t, &ctrl, &o, &mut last_move);
         }
         if let Some(every) = env_f("TRACE")
             && (k + 1) % (every.max(1.0) as usize) == 0
@@ -799,6 +778,33 @@ fn start() -> bool {
         }
     }
     ok
+}
+
+/// With `MOVES=1`: a line for each new move of the controller (a change of direction, of
+/// the target temperature by more than 0.05 K, or a move issued after a pause), with what the
+/// observer has learnt when it is issued.
+fn print_move(t: f64, ctrl: &Tracking, o: &Outputs, last: &mut (f64, bool, f64)) {
+    let s = ctrl.state();
+    let mv = (s.dwell_until, s.heating, s.dwell_temp);
+    let new =
+        mv.0 != last.0 && (mv.1 != last.1 || (mv.2 - last.2).abs() > 0.05 || mv.0 > last.0 + 0.011);
+    if new {
+        let kin = &ctrl.model().kin;
+        println!(
+            "    move t {t:.3} {} to {:.2} (plant ξ {:.3}, φ {:.2}; βA {:+.2} kA {:.3} βM {:+.2} D {:.3}) doubt {} miss {:.2}",
+            if s.heating { "heat" } else { "cool" },
+            s.dwell_temp,
+            o.xi,
+            o.phi_deg,
+            kin.beta_a,
+            kin.k_a,
+            kin.beta_m,
+            ctrl.delay(),
+            s.heat_doubt,
+            s.heat_miss
+        );
+    }
+    *last = mv;
 }
 
 fn main() {

@@ -268,36 +268,11 @@ mod tests {
     /// Overshoot (deg) and time from which the finger stays within ±0.5° of 20° (s) for
     /// a plant whose A_s is 3 °C above the model's, delay 0.4 s, Gauss-Seidel at 1 ms.
     fn hot_plant_step(params: crate::tracking::TrackingParams) -> (f64, f64) {
-        use crate::tracking::TrackingInputs;
-        use crate::tracking_schedule::POINTS;
-        use sma_physics::{Mode, Params, Plant};
-        let model = Params {
-            phi0: 32.0,
-            t_phi0: 23.0,
-            ..Params::calibrated()
-        };
-        let mut plant_params = model;
-        plant_params.sma.a_s += 3.0;
-        let mut ctrl = Tracking::new(params, &POINTS, model, 23.0, 0.0).expect("controller");
-        let mut plant = Plant::new(plant_params, Mode::Dynamic, 23.0).expect("plant");
-        let (h, r) = (1e-3, 20.0);
-        let (mut overshoot, mut settled) = (0.0f64, 0.0);
-        for k in 0..6000 {
-            let t = k as f64 * h;
-            let inputs = TrackingInputs {
-                phi_ref_deg: r,
-                phi_deg: plant.outputs().phi_deg,
-                wire_deg: f64::NAN,
-            };
-            let cmd = ctrl.advance(t, h, inputs).expect("step");
-            plant.advance(cmd, h).expect("plant step");
-            let phi = plant.outputs().phi_deg;
-            overshoot = overshoot.max(r - phi);
-            if (phi - r).abs() > 0.5 {
-                settled = t + h;
-            }
-        }
-        (overshoot, settled)
+        use crate::tracking::step_loop::{nominal, overshoot, settled_from, step_response};
+        let mut plant = nominal();
+        plant.sma.a_s += 3.0;
+        let phi = step_response(params, plant, 20.0, 6.0);
+        (overshoot(&phi, 20.0), settled_from(&phi, 20.0, 0.5))
     }
 
     #[test]

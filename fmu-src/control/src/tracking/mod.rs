@@ -630,4 +630,6 @@ fn build_inverse(params: &TrackingParams, model: &Params, s: &TrackingState) -> 
 }
 
 #[cfg(test)]
+mod step_loop;
+#[cfg(test)]
 mod tests;

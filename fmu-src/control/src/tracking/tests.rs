@@ -137,13 +137,14 @@ impl Run {
 fn a_snapshot_at_any_instant_continues_bit_for_bit() {
     let mut run = Run::new();
     let mut seed = 2026u64;
-    let mut checked = 0;
+    let (mut checked, mut in_doubt) = (0, 0);
     while run.t < 25.0 {
         // a snapshot at a random instant, then 150 steps of both
         let skip = (lcg(&mut seed) * 100.0) as usize;
         for _ in 0..skip {
             run.step();
         }
+        in_doubt += usize::from(run.c.state().heat_doubt);
         let mut w = Words::default();
         run.c.save(&mut w);
         let mut copy = Run {
@@ -168,6 +169,11 @@ fn a_snapshot_at_any_instant_continues_bit_for_bit() {
         checked += 1;
     }
     assert!(checked >= 8, "{checked} instants");
+    // the worst-case lift's memory (caution.rs) was in the state at some of them
+    assert!(
+        in_doubt >= 1,
+        "no snapshot while a heating branch was in doubt"
+    );
     // the run went through what it should exercise
     let s = run.c.state();
     assert!(s.load.abs() > 0.0 && s.learnt_phi0.is_finite());

@@ -1,17 +1,8 @@
 //! Closed loops against the sma-physics plant (Gauss-Seidel at 1 ms, as the FMUs run).
 
-use sma_physics::{Mode, Params, Plant};
-
-use crate::tracking::{Tracking, TrackingError, TrackingInputs, TrackingParams};
+use crate::tracking::step_loop::{at, nominal, overshoot, step_response};
+use crate::tracking::{Tracking, TrackingError, TrackingParams};
 use crate::tracking_schedule::POINTS;
-
-fn nominal() -> Params {
-    Params {
-        phi0: 32.0,
-        t_phi0: 23.0,
-        ..Params::calibrated()
-    }
-}
 
 fn tuning(approach_margin: f64) -> TrackingParams {
     TrackingParams {
@@ -21,33 +12,8 @@ fn tuning(approach_margin: f64) -> TrackingParams {
 }
 
 /// The plant's angle every 1 ms for a step to `phi_ref`, deg.
-fn run(plant_p: Params, approach_margin: f64, phi_ref: f64, stop: f64) -> Vec<f64> {
-    let mut c =
-        Tracking::new(tuning(approach_margin), &POINTS, nominal(), 23.0, 0.0).expect("controller");
-    let mut plant = Plant::new(plant_p, Mode::Dynamic, 23.0).expect("plant");
-    let h = 1e-3;
-    let n = (stop / h).round() as usize;
-    let mut phi = vec![plant.outputs().phi_deg];
-    for k in 0..n {
-        let inputs = TrackingInputs {
-            phi_ref_deg: phi_ref,
-            phi_deg: plant.outputs().phi_deg,
-            wire_deg: f64::NAN,
-        };
-        let cmd = c.advance(k as f64 * h, h, inputs).expect("step");
-        plant.advance(cmd, h).expect("plant step");
-        phi.push(plant.outputs().phi_deg);
-    }
-    phi
-}
-
-/// How far the finger went past `phi_ref` while lifting, deg.
-fn overshoot(phi: &[f64], phi_ref: f64) -> f64 {
-    phi.iter().map(|&p| phi_ref - p).fold(0.0, f64::max)
-}
-
-fn at(phi: &[f64], t: f64) -> f64 {
-    phi[(t / 1e-3).round() as usize]
+fn run(plant_p: sma_physics::Params, approach_margin: f64, phi_ref: f64, stop: f64) -> Vec<f64> {
+    step_response(tuning(approach_margin), plant_p, phi_ref, stop)
 }
 
 #[test]
