@@ -23,70 +23,11 @@ struct Entry {
     mode: u32,
 }
 
-/// Packages `decl` with the library at `so_path` into `out`; the generation time comes from
-/// `SOURCE_DATE_EPOCH` or the clock (see [`Generation::from_env`]). `doc_extra` is the
-/// "Assumptions" text of the documentation page.
-pub fn write_fmu(
-    decl: &ModelDecl,
-    guid: &[u8; 39],
-    so_path: &Path,
-    doc_extra: &str,
-    out: &Path,
-) -> Result<(), Error> {
-    write_fmu_at(
-        decl,
-        guid,
-        so_path,
-        doc_extra,
-        out,
-        &Generation::from_env()?,
-    )
-}
-
-/// [`write_fmu`] with an explicit generation tool and time.
+/// The FMU of `version` for `decl` with the one x86_64 Linux library at `so_path` (checked
+/// to carry `guid`, the version's [`FmiVersion::identity`], but not for its format: the
+/// archive tests pack a fake library), written to `out`. `doc_extra` is the "Assumptions"
+/// text of the documentation page; the generation tool and time are `generation`'s.
 pub fn write_fmu_at(
-    decl: &ModelDecl,
-    guid: &[u8; 39],
-    so_path: &Path,
-    doc_extra: &str,
-    out: &Path,
-    generation: &Generation,
-) -> Result<(), Error> {
-    write_host_fmu(
-        FmiVersion::Fmi2,
-        decl,
-        guid,
-        so_path,
-        doc_extra,
-        out,
-        generation,
-    )
-}
-
-/// The FMI 3.0 twin of [`write_fmu_at`]: the FMI 3.0 XML, `binaries/x86_64-linux/<id>.so`
-/// (checked to contain the instantiation token) and the FMI 3.0 documentation page.
-pub fn write_fmu3_at(
-    decl: &ModelDecl,
-    token: &[u8; 39],
-    so_path: &Path,
-    doc_extra: &str,
-    out: &Path,
-    generation: &Generation,
-) -> Result<(), Error> {
-    write_host_fmu(
-        FmiVersion::Fmi3,
-        decl,
-        token,
-        so_path,
-        doc_extra,
-        out,
-        generation,
-    )
-}
-
-/// An FMU of `version` with the one x86_64 Linux library at `so_path` (not checked for its
-/// format: the archive tests pack a fake library).
-fn write_host_fmu(
     version: FmiVersion,
     decl: &ModelDecl,
     guid: &[u8; 39],

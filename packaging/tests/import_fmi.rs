@@ -15,7 +15,7 @@ use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common};
 use model_description::Generation;
 use packaging::cargo::Workspace;
-use packaging::fmu::write_fmu_at;
+use packaging::fmu::{FmiVersion, write_fmu_at};
 use packaging::fmus::{Fmu, fmus};
 
 /// Prints the FMUs' log messages (fmi-sys's logger shim forwards them to the `log` crate).
@@ -76,8 +76,16 @@ fn fmu_dir() -> &'static Path {
                 .join("release")
                 .join(format!("lib{}.so", f.package.replace('-', "_")));
             let out = dir.join(format!("{}.fmu", f.decl.model_identifier));
-            write_fmu_at(f.decl, &f.guid, &so, f.assumptions, &out, &generation)
-                .unwrap_or_else(|e| panic!("packing {}: {e}", so.display()));
+            write_fmu_at(
+                FmiVersion::Fmi2,
+                f.decl,
+                &f.guid,
+                &so,
+                f.assumptions,
+                &out,
+                &generation,
+            )
+            .unwrap_or_else(|e| panic!("packing {}: {e}", so.display()));
         }
         dir
     })

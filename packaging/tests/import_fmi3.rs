@@ -12,8 +12,8 @@
 //!
 //! Like import_fmi.rs, the test builds the cdylibs itself (FMI 2.0 and FMI 3.0) into
 //! `<target>/import-fmi` (test binaries run one after the other, so the two files share that
-//! directory and its compiled dependencies) and packs them with `write_fmu_at` and
-//! `write_fmu3_at`, the functions `cargo run -p packaging` uses.
+//! directory and its compiled dependencies) and packs them with
+//! `write_fmu_at` for both versions, the function `cargo run -p packaging` uses.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -25,7 +25,7 @@ use fmi::fmi3::import::Fmi3Import;
 use fmi::fmi3::{CoSimulation as _, Common as _, Fmi3Model as _, GetSet as _};
 use model_description::Generation;
 use packaging::cargo::Workspace;
-use packaging::fmu::{write_fmu_at, write_fmu3_at};
+use packaging::fmu::{FmiVersion, write_fmu_at};
 use packaging::fmus::{Fmu, fmus};
 
 /// Builds the four cdylibs once and writes dist-like `fmi2/` and `fmi3/` directories.
@@ -67,6 +67,7 @@ fn fmu_dir() -> &'static Path {
             };
             let id = f.decl.model_identifier;
             write_fmu_at(
+                FmiVersion::Fmi2,
                 f.decl,
                 &f.guid,
                 &lib(f.package),
@@ -76,7 +77,8 @@ fn fmu_dir() -> &'static Path {
             )
             .unwrap_or_else(|e| panic!("packing {id}: {e}"));
             let fmu3 = dir.join(format!("fmi3/{id}.fmu"));
-            write_fmu3_at(
+            write_fmu_at(
+                FmiVersion::Fmi3,
                 f.decl,
                 &f.token,
                 &lib(f.package_fmi3),

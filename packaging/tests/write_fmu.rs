@@ -8,7 +8,7 @@ use fmi2::guid;
 use model_description::Generation;
 use model_description::sample::{FINGER_LIKE, PID_LIKE};
 use packaging::Error;
-use packaging::fmu::write_fmu_at;
+use packaging::fmu::{FmiVersion, write_fmu_at};
 
 /// A fresh directory for one test, removed when the test ends.
 struct Scratch(PathBuf);
@@ -52,8 +52,16 @@ fn writes_the_three_entries_with_modes() {
     let g = guid(&FINGER_LIKE);
     let so = fake_library(&dir, guid_str(&g).as_bytes());
     let out = dir.join("SmaFinger.fmu");
-    write_fmu_at(&FINGER_LIKE, &g, &so, "Assumed.", &out, &generation())
-        .unwrap_or_else(|e| panic!("{e}"));
+    write_fmu_at(
+        FmiVersion::Fmi2,
+        &FINGER_LIKE,
+        &g,
+        &so,
+        "Assumed.",
+        &out,
+        &generation(),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
 
     let mut zip = zip::ZipArchive::new(std::fs::File::open(&out).expect("open")).expect("zip");
     let names: Vec<String> = zip.file_names().map(str::to_string).collect();
@@ -92,7 +100,16 @@ fn same_inputs_give_the_same_bytes() {
     let so = fake_library(&dir, guid_str(&g).as_bytes());
     let (a, b) = (dir.join("a.fmu"), dir.join("b.fmu"));
     for out in [&a, &b] {
-        write_fmu_at(&FINGER_LIKE, &g, &so, "", out, &generation()).expect("written");
+        write_fmu_at(
+            FmiVersion::Fmi2,
+            &FINGER_LIKE,
+            &g,
+            &so,
+            "",
+            out,
+            &generation(),
+        )
+        .expect("written");
     }
     assert_eq!(std::fs::read(a).ok(), std::fs::read(b).ok());
 }
@@ -103,7 +120,15 @@ fn a_library_without_the_guid_is_stale() {
     let g = guid(&FINGER_LIKE);
     let so = fake_library(&dir, guid_str(&guid(&PID_LIKE)).as_bytes());
     let out = dir.join("SmaFinger.fmu");
-    let err = write_fmu_at(&FINGER_LIKE, &g, &so, "", &out, &generation());
+    let err = write_fmu_at(
+        FmiVersion::Fmi2,
+        &FINGER_LIKE,
+        &g,
+        &so,
+        "",
+        &out,
+        &generation(),
+    );
     assert!(matches!(err, Err(Error::StaleBinary { .. })), "{err:?}");
     assert!(!out.exists(), "no FMU is written for a stale library");
 }
@@ -114,6 +139,7 @@ fn a_guid_of_another_declaration_is_refused() {
     let wrong = guid(&PID_LIKE);
     let so = fake_library(&dir, guid_str(&wrong).as_bytes());
     let err = write_fmu_at(
+        FmiVersion::Fmi2,
         &FINGER_LIKE,
         &wrong,
         &so,
@@ -130,6 +156,14 @@ fn a_file_that_is_not_elf_is_refused() {
     let g = guid(&FINGER_LIKE);
     let so = dir.join("libfake.so");
     std::fs::write(&so, guid_str(&g)).expect("write");
-    let err = write_fmu_at(&FINGER_LIKE, &g, &so, "", &dir.join("x.fmu"), &generation());
+    let err = write_fmu_at(
+        FmiVersion::Fmi2,
+        &FINGER_LIKE,
+        &g,
+        &so,
+        "",
+        &dir.join("x.fmu"),
+        &generation(),
+    );
     assert!(matches!(err, Err(Error::NotElf(_))), "{err:?}");
 }

@@ -1,4 +1,5 @@
-//! `write_fmu3_at` on a fake library: the FMI 3.0 archive layout, the token, the refusals.
+//! `write_fmu_at` for FMI 3.0 on a fake library: the FMI 3.0 archive layout, the token, the
+//! refusals.
 
 use std::io::Read as _;
 use std::path::PathBuf;
@@ -8,7 +9,7 @@ use fmi3::decl3::token as guid;
 use model_description::Generation;
 use model_description::sample::{FINGER_LIKE, PID_LIKE};
 use packaging::Error;
-use packaging::fmu::write_fmu3_at;
+use packaging::fmu::{FmiVersion, write_fmu_at};
 
 fn scratch(test: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("packaging3-{}-{test}", std::process::id()));
@@ -35,8 +36,16 @@ fn writes_the_fmi3_layout_with_the_token() {
     let g = guid(&FINGER_LIKE);
     let so = fake_library(&dir, guid_str(&g).as_bytes());
     let out = dir.join("SmaFinger.fmu");
-    write_fmu3_at(&FINGER_LIKE, &g, &so, "Assumed.", &out, &generation())
-        .unwrap_or_else(|e| panic!("{e}"));
+    write_fmu_at(
+        FmiVersion::Fmi3,
+        &FINGER_LIKE,
+        &g,
+        &so,
+        "Assumed.",
+        &out,
+        &generation(),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
     let mut zip = zip::ZipArchive::new(std::fs::File::open(&out).expect("open")).expect("zip");
     let names: Vec<String> = zip.file_names().map(str::to_string).collect();
     assert_eq!(
@@ -74,10 +83,26 @@ fn a_library_without_the_token_is_stale() {
     let g = guid(&FINGER_LIKE);
     let so = fake_library(&dir, guid_str(&guid(&PID_LIKE)).as_bytes());
     let out = dir.join("SmaFinger.fmu");
-    let err = write_fmu3_at(&FINGER_LIKE, &g, &so, "", &out, &generation());
+    let err = write_fmu_at(
+        FmiVersion::Fmi3,
+        &FINGER_LIKE,
+        &g,
+        &so,
+        "",
+        &out,
+        &generation(),
+    );
     assert!(matches!(err, Err(Error::StaleBinary { .. })), "{err:?}");
     assert!(!out.exists());
-    let err = write_fmu3_at(&FINGER_LIKE, &guid(&PID_LIKE), &so, "", &out, &generation());
+    let err = write_fmu_at(
+        FmiVersion::Fmi3,
+        &FINGER_LIKE,
+        &guid(&PID_LIKE),
+        &so,
+        "",
+        &out,
+        &generation(),
+    );
     assert!(matches!(err, Err(Error::GuidMismatch { .. })), "{err:?}");
     let _ = std::fs::remove_dir_all(&dir);
 }
