@@ -1,7 +1,7 @@
 //! `write_fmu_at` on a fake library: archive layout, modes, and the refusals.
 
 use std::io::Read as _;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use fmi_core::decl::uuid_str as guid_str;
 use fmi2::guid;
@@ -46,22 +46,27 @@ fn generation() -> Generation {
     Generation::at(1_700_000_000).expect("representable")
 }
 
+/// The FMI 2.0 FMU of the finger-like declaration with `guid`, the library `so` and the page's
+/// assumptions `doc`, at a fixed generation time.
+fn pack(guid: &[u8; 39], so: &Path, doc: &str, out: &Path) -> Result<(), Error> {
+    write_fmu_at(
+        FmiVersion::Fmi2,
+        &FINGER_LIKE,
+        guid,
+        so,
+        doc,
+        out,
+        &generation(),
+    )
+}
+
 #[test]
 fn writes_the_three_entries_with_modes() {
     let dir = scratch("layout");
     let g = guid(&FINGER_LIKE);
     let so = fake_library(&dir, guid_str(&g).as_bytes());
     let out = dir.join("SmaFinger.fmu");
-    write_fmu_at(
-        FmiVersion::Fmi2,
-        &FINGER_LIKE,
-        &g,
-        &so,
-        "Assumed.",
-        &out,
-        &generation(),
-    )
-    .unwrap_or_else(|e| panic!("{e}"));
+    pack(&g, &so, "Assumed.", &out).unwrap_or_else(|e| panic!("{e}"));
 
     let mut zip = zip::ZipArchive::new(std::fs::File::open(&out).expect("open")).expect("zip");
     let names: Vec<String> = zip.file_names().map(str::to_string).collect();
@@ -100,16 +105,7 @@ fn same_inputs_give_the_same_bytes() {
     let so = fake_library(&dir, guid_str(&g).as_bytes());
     let (a, b) = (dir.join("a.fmu"), dir.join("b.fmu"));
     for out in [&a, &b] {
-        write_fmu_at(
-            FmiVersion::Fmi2,
-            &FINGER_LIKE,
-            &g,
-            &so,
-            "",
-            out,
-            &generation(),
-        )
-        .expect("written");
+        pack(&g, &so, "", out).expect("written");
     }
     assert_eq!(std::fs::read(a).ok(), std::fs::read(b).ok());
 }
@@ -120,15 +116,7 @@ fn a_library_without_the_guid_is_stale() {
     let g = guid(&FINGER_LIKE);
     let so = fake_library(&dir, guid_str(&guid(&PID_LIKE)).as_bytes());
     let out = dir.join("SmaFinger.fmu");
-    let err = write_fmu_at(
-        FmiVersion::Fmi2,
-        &FINGER_LIKE,
-        &g,
-        &so,
-        "",
-        &out,
-        &generation(),
-    );
+    let err = pack(&g, &so, "", &out);
     assert!(matches!(err, Err(Error::StaleBinary { .. })), "{err:?}");
     assert!(!out.exists(), "no FMU is written for a stale library");
 }
@@ -138,15 +126,7 @@ fn a_guid_of_another_declaration_is_refused() {
     let dir = scratch("mismatch");
     let wrong = guid(&PID_LIKE);
     let so = fake_library(&dir, guid_str(&wrong).as_bytes());
-    let err = write_fmu_at(
-        FmiVersion::Fmi2,
-        &FINGER_LIKE,
-        &wrong,
-        &so,
-        "",
-        &dir.join("x.fmu"),
-        &generation(),
-    );
+    let err = pack(&wrong, &so, "", &dir.join("x.fmu"));
     assert!(matches!(err, Err(Error::GuidMismatch { .. })), "{err:?}");
 }
 
@@ -156,14 +136,6 @@ fn a_file_that_is_not_elf_is_refused() {
     let g = guid(&FINGER_LIKE);
     let so = dir.join("libfake.so");
     std::fs::write(&so, guid_str(&g)).expect("write");
-    let err = write_fmu_at(
-        FmiVersion::Fmi2,
-        &FINGER_LIKE,
-        &g,
-        &so,
-        "",
-        &dir.join("x.fmu"),
-        &generation(),
-    );
+    let err = pack(&g, &so, "", &dir.join("x.fmu"));
     assert!(matches!(err, Err(Error::NotElf(_))), "{err:?}");
 }

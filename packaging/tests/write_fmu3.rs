@@ -2,7 +2,7 @@
 //! refusals.
 
 use std::io::Read as _;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use fmi_core::decl::uuid_str as guid_str;
 use fmi3::decl3::token as guid;
@@ -30,22 +30,27 @@ fn generation() -> Generation {
     Generation::at(1_700_000_000).expect("representable")
 }
 
+/// The FMI 3.0 FMU of the finger-like declaration with `guid`, the library `so` and the page's
+/// assumptions `doc`, at a fixed generation time.
+fn pack(guid: &[u8; 39], so: &Path, doc: &str, out: &Path) -> Result<(), Error> {
+    write_fmu_at(
+        FmiVersion::Fmi3,
+        &FINGER_LIKE,
+        guid,
+        so,
+        doc,
+        out,
+        &generation(),
+    )
+}
+
 #[test]
 fn writes_the_fmi3_layout_with_the_token() {
     let dir = scratch("layout");
     let g = guid(&FINGER_LIKE);
     let so = fake_library(&dir, guid_str(&g).as_bytes());
     let out = dir.join("SmaFinger.fmu");
-    write_fmu_at(
-        FmiVersion::Fmi3,
-        &FINGER_LIKE,
-        &g,
-        &so,
-        "Assumed.",
-        &out,
-        &generation(),
-    )
-    .unwrap_or_else(|e| panic!("{e}"));
+    pack(&g, &so, "Assumed.", &out).unwrap_or_else(|e| panic!("{e}"));
     let mut zip = zip::ZipArchive::new(std::fs::File::open(&out).expect("open")).expect("zip");
     let names: Vec<String> = zip.file_names().map(str::to_string).collect();
     assert_eq!(
@@ -83,26 +88,10 @@ fn a_library_without_the_token_is_stale() {
     let g = guid(&FINGER_LIKE);
     let so = fake_library(&dir, guid_str(&guid(&PID_LIKE)).as_bytes());
     let out = dir.join("SmaFinger.fmu");
-    let err = write_fmu_at(
-        FmiVersion::Fmi3,
-        &FINGER_LIKE,
-        &g,
-        &so,
-        "",
-        &out,
-        &generation(),
-    );
+    let err = pack(&g, &so, "", &out);
     assert!(matches!(err, Err(Error::StaleBinary { .. })), "{err:?}");
     assert!(!out.exists());
-    let err = write_fmu_at(
-        FmiVersion::Fmi3,
-        &FINGER_LIKE,
-        &guid(&PID_LIKE),
-        &so,
-        "",
-        &out,
-        &generation(),
-    );
+    let err = pack(&guid(&PID_LIKE), &so, "", &out);
     assert!(matches!(err, Err(Error::GuidMismatch { .. })), "{err:?}");
     let _ = std::fs::remove_dir_all(&dir);
 }
