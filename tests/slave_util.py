@@ -10,6 +10,7 @@ the same list under its instance name.
 """
 
 import shutil
+import threading
 from ctypes import byref
 
 from fmpy import calloc, extract, free, read_model_description
@@ -63,6 +64,13 @@ def messages_of(instance_name):
     return [(s, c, m) for name, s, c, m in MESSAGES if name == instance_name]
 
 
+# fmpy changes the process's working directory while it loads a library and then goes back to
+# the one it found. Two threads loading at once can leave the process in the other's
+# binaries folder, which that thread deletes on close: every later os.getcwd() then fails
+# (seen once in CI, in the four-threads test). One load at a time.
+_LOAD_LOCK = threading.Lock()
+
+
 class Slave:
     """An instantiated FMI 2.0 FMU with name-based access to its variables."""
 
@@ -75,12 +83,13 @@ class Slave:
         self.unzip_dir = extract(str(fmu_path))
         self.name = instance_name
         self.vars = {v.name: v for v in self.md.modelVariables}
-        self.fmu = self.slave_class(
-            guid=guid or self.md.guid,
-            unzipDirectory=self.unzip_dir,
-            modelIdentifier=self.md.coSimulation.modelIdentifier,
-            instanceName=instance_name,
-        )
+        with _LOAD_LOCK:
+            self.fmu = self.slave_class(
+                guid=guid or self.md.guid,
+                unzipDirectory=self.unzip_dir,
+                modelIdentifier=self.md.coSimulation.modelIdentifier,
+                instanceName=instance_name,
+            )
         self._instantiate(lambda: self.instantiate(logging_on))
 
     def instantiate(self, logging_on):

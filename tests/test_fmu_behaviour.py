@@ -7,8 +7,10 @@ import math
 import os
 import re
 import threading
+import time
 from dataclasses import dataclass
 
+import fmpy.fmi1
 import pytest
 from fmpy.fmi1 import FMICallException
 
@@ -368,6 +370,40 @@ def test_instances_on_four_threads_match_a_single_run(path, profile):
     for th in threads:
         th.join()
     assert [results[k] == single for k in range(4)] == [True] * 4
+
+
+def test_loading_on_two_threads_keeps_the_working_directory(dist, monkeypatch):
+    """fmpy changes the process's working directory while it loads a library. Loads that
+    overlap (widened here to 50 ms each) must still leave the process where it was, even once
+    the first FMU's folder is gone."""
+
+    real = fmpy.fmi1.cdll.LoadLibrary
+
+    def slow(path):
+        time.sleep(0.05)
+        return real(path)
+
+    monkeypatch.setattr(fmpy.fmi1.cdll, "LoadLibrary", slow)
+    path = os.path.abspath(os.path.join(dist, "SmaFinger.fmu"))
+    before = os.getcwd()
+    slaves = {}
+
+    def load(k):
+        slaves[k] = open_slave(path, f"SmaFinger_cwd_{k}_{next(_names)}")
+
+    threads = [threading.Thread(target=load, args=(k,)) for k in range(2)]
+    try:
+        for th in threads:
+            th.start()
+            time.sleep(0.01)
+        for th in threads:
+            th.join()
+        for s in slaves.values():
+            s.close()
+        assert os.path.exists(os.getcwd()) and os.getcwd() == before
+    finally:
+        # a failure here must not leave the rest of the session in a deleted folder
+        os.chdir(before)
 
 
 @pytest.fixture(params=["fmi2", "fmi3"])

@@ -125,6 +125,19 @@ def test_no_library_search_path_leads_outside_the_fmu(extracted):
         assert "(RPATH)" not in dynamic and "(RUNPATH)" not in dynamic, f"{library}: {dynamic}"
 
 
+def test_windows_binaries_carry_no_link_time(extracted):
+    """GNU ld writes the link time into a PE file's header and export table unless told not
+    to; with it, two builds of one commit give different DLLs and so different FMUs."""
+    for (model, version, platform), library in extracted.items():
+        if not platform.endswith("windows"):
+            continue
+        text = tool("objdump", "-p", str(library))
+        header = re.search(r"^Time/Date\s+(.+)$", text, re.M)
+        exports_stamp = re.search(r"^Time/Date stamp\s+(\S+)", text, re.M)
+        assert header and "1970" in header.group(1), f"{model} FMI {version}: {header}"
+        assert exports_stamp and int(exports_stamp.group(1), 16) == 0, f"{model} FMI {version}"
+
+
 def test_each_binary_exports_its_standards_functions(extracted):
     for (model, version, platform), library in extracted.items():
         names = exports(library, platform)

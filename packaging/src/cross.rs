@@ -41,6 +41,9 @@ pub fn build_command(workspace: &Workspace, platforms: &[Platform], packages: &[
         command
             .args(["--target", platform.rust_target()])
             .env(platform.linker_variable(), platform.cross_linker());
+        if let Some((variable, flags)) = platform.reproducible_rustflags() {
+            command.env(variable, flags);
+        }
     }
     for package in packages {
         command.args(["-p", package]);

@@ -125,10 +125,30 @@ impl Platform {
         packages
     }
 
+    /// The target's rustflags variable and the flags that make its binaries depend on the
+    /// sources alone: GNU ld writes the link time into a PE file's headers unless told not
+    /// to, and two builds of one commit would then differ in the Windows DLLs (and so in the
+    /// `.fmu`, whose other members are already reproducible with `SOURCE_DATE_EPOCH`).
+    /// ELF has no such field.
+    pub fn reproducible_rustflags(self) -> Option<(String, &'static str)> {
+        match self {
+            Platform::WindowsX86_64 => Some((
+                self.cargo_target_variable("RUSTFLAGS"),
+                "-C link-arg=-Wl,--no-insert-timestamp",
+            )),
+            _ => None,
+        }
+    }
+
     /// `CARGO_TARGET_<TRIPLE>_LINKER`, the variable that names the linker to cargo.
     pub fn linker_variable(self) -> String {
+        self.cargo_target_variable("LINKER")
+    }
+
+    /// `CARGO_TARGET_<TRIPLE>_<key>`: cargo's per-target configuration in the environment.
+    fn cargo_target_variable(self, key: &str) -> String {
         format!(
-            "CARGO_TARGET_{}_LINKER",
+            "CARGO_TARGET_{}_{key}",
             self.rust_target().to_uppercase().replace('-', "_")
         )
     }

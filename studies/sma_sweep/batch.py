@@ -21,6 +21,10 @@ from .loop_base import RunFailed
 # whole process, so the plugin's teardown (on another thread) can close them all
 _LOOPS = {}
 _LOOPS_LOCK = threading.Lock()
+# fmpy changes the process's working directory while it loads a library and then goes back to
+# the one it found. Two worker threads loading at once can leave the process in the other's
+# binaries folder, which goes with its bundle. One load at a time.
+_LOAD_LOCK = threading.Lock()
 
 
 def _loop(spec):
@@ -36,7 +40,8 @@ def _loop(spec):
             from .loop_container import ContainerLoop as Loop
         else:
             from .loop_fmpy import FmpyLoop as Loop
-        loop = Loop(spec, root)
+        with _LOAD_LOCK:
+            loop = Loop(spec, root)
         with _LOOPS_LOCK:
             _LOOPS[key] = loop
     return loop
