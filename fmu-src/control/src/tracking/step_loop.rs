@@ -1,6 +1,6 @@
 //! Test support: a step response of the tracking controller closed around the sma-physics
 //! plant, Gauss-Seidel at 1 ms as the FMUs run, for the unit tests of the parts that shape a
-//! move (approach.rs, caution.rs).
+//! move (approach.rs, caution.rs), and the start every closed-loop unit test uses (tests.rs).
 
 use sma_physics::{Mode, Params, Plant};
 

@@ -4,6 +4,7 @@
 use sma_physics::{Mode, Params, Plant};
 
 use super::snapshot::{StateReader, StateWriter};
+use super::step_loop::nominal as model;
 use super::{Tracking, TrackingInputs, TrackingParams};
 use crate::tracking_schedule::POINTS;
 
@@ -40,14 +41,6 @@ impl StateReader for Cursor<'_> {
             1 => Ok(true),
             _ => Err("not a bool".into()),
         }
-    }
-}
-
-fn model() -> Params {
-    Params {
-        phi0: 32.0,
-        t_phi0: 23.0,
-        ..Params::calibrated()
     }
 }
 
