@@ -400,7 +400,7 @@ def test_loading_on_two_threads_keeps_the_working_directory(dist, monkeypatch):
             th.join()
         for s in slaves.values():
             s.close()
-        assert os.path.exists(os.getcwd()) and os.getcwd() == before
+        assert os.getcwd() == before  # raises FileNotFoundError if the folder is gone
     finally:
         # a failure here must not leave the rest of the session in a deleted folder
         os.chdir(before)
